@@ -1,0 +1,99 @@
+//! Yield and contact cones.
+//!
+//! A yield set is written in **stress form** `s = b − A σ ∈ K` (σ in Mandel
+//! order, tension positive). Its support function, the plastic dissipation
+//! `D(ε̇) = max_{σ ∈ C} σ·ε̇`, is written in **dissipation form**
+//!
+//! `D(e) = min cᵀu  subject to  G e + H u ∈ K`,
+//!
+//! with `u` a few auxiliary variables per stress point. The dissipation form
+//! is what the velocity-based conic program uses; the stress at the point is
+//! recovered from the multipliers `z` of its rows as `σ = −Gᵀ z`
+//! (see [`stress_from_multipliers`]).
+
+mod mohr_coulomb;
+
+pub use mohr_coulomb::*;
+
+use crate::dim::Dim;
+
+/// A block of consecutive conic rows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ConeKind {
+    /// `s = 0` (equality rows), of the given dimension.
+    Zero(usize),
+    /// `s ≥ 0` componentwise, of the given dimension.
+    Nonnegative(usize),
+    /// `s_0 ≥ ‖(s_1, …, s_{n−1})‖`, of the given dimension `n`.
+    SecondOrder(usize),
+}
+
+impl ConeKind {
+    /// Number of rows of the block.
+    pub fn dim(&self) -> usize {
+        match *self {
+            ConeKind::Zero(n) | ConeKind::Nonnegative(n) | ConeKind::SecondOrder(n) => n,
+        }
+    }
+}
+
+/// Stress form `s = b − A σ ∈ K` of a yield set: `a` is `m × NSYM` row-major.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StressForm {
+    /// `A`, `m × NSYM`, row-major.
+    pub a: Vec<f64>,
+    /// `b`, `m` entries.
+    pub b: Vec<f64>,
+    /// Cone blocks, in row order; their dimensions sum to `m`.
+    pub cones: Vec<ConeKind>,
+}
+
+/// Dissipation form `D(e) = min cᵀu s.t. G e + H u ∈ K` of a yield set.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DissipationForm {
+    /// Number of auxiliary variables `u` per stress point.
+    pub n_aux: usize,
+    /// Objective `c` on the auxiliaries (`n_aux` entries).
+    pub objective: Vec<f64>,
+    /// `G`, `m × NSYM`, row-major.
+    pub g: Vec<f64>,
+    /// `H`, `m × n_aux`, row-major.
+    pub h: Vec<f64>,
+    /// Cone blocks, in row order; their dimensions sum to `m`.
+    pub cones: Vec<ConeKind>,
+}
+
+impl DissipationForm {
+    /// Number of rows `m`.
+    pub fn rows(&self) -> usize {
+        self.cones.iter().map(ConeKind::dim).sum()
+    }
+}
+
+/// A convex yield criterion for dimension `Dm`.
+pub trait YieldCone<Dm: Dim>: Send + Sync {
+    /// The stress form `s = b − A σ ∈ K`.
+    fn stress_form(&self) -> StressForm;
+    /// The dissipation form `D(e) = min cᵀu s.t. G e + H u ∈ K`.
+    fn dissipation_form(&self) -> DissipationForm;
+    /// Closed-form dissipation `D(e)` for a Mandel strain rate `e`
+    /// (`f64::INFINITY` where the flow rule admits no such rate).
+    fn dissipation(&self, e: &[f64]) -> f64;
+    /// Yield function `F(σ)`: negative inside, zero on, positive outside the set.
+    fn yield_function(&self, sigma: &[f64]) -> f64;
+}
+
+/// Stress `σ = −Gᵀ z` from the multipliers `z` (`m` entries) of a stress
+/// point's dissipation rows, with Clarabel's sign convention
+/// (`P x + q + Aᵀ z = 0`, the rows entering as `A = −[G Ē, H]`).
+///
+/// `sigma` receives `NSYM` entries.
+pub fn stress_from_multipliers<Dm: Dim>(form: &DissipationForm, z: &[f64], sigma: &mut [f64]) {
+    let nsym = Dm::NSYM;
+    sigma[..nsym].fill(0.0);
+    for (r, zr) in z.iter().enumerate().take(form.rows()) {
+        for (i, s) in sigma[..nsym].iter_mut().enumerate() {
+            *s -= form.g[r * nsym + i] * zr;
+        }
+    }
+}

@@ -1,0 +1,90 @@
+//! Plane-strain Mohr–Coulomb (Tresca at φ = 0) as a 3-D second-order cone.
+
+use super::{ConeKind, DissipationForm, StressForm, YieldCone};
+use crate::dim::D2;
+use std::f64::consts::SQRT_2;
+
+/// Plane-strain Mohr–Coulomb criterion, tension positive:
+///
+/// `√((σx − σy)² + 4τ²) ≤ 2c·cosφ − (σx + σy)·sinφ`.
+///
+/// Stress form (Mandel `σ = (σx, σy, √2 τ)`):
+/// `s = (2c cosφ − (σx+σy) sinφ, σx − σy, 2τ) ∈ SOC(3)`, i.e.
+/// `A = [[sinφ, sinφ, 0], [−1, 1, 0], [0, 0, −√2]]`, `b = (2c cosφ, 0, 0)`.
+///
+/// Dissipation form (one auxiliary `t`): `D = c·cosφ·t` with
+/// `ε̇v − sinφ·t = 0` and `(t, ε̇x − ε̇y, γ̇xy) ∈ SOC(3)`, `γ̇xy = √2 e_2`.
+/// At φ = 0 this is Tresca: incompressibility and `D = c ‖(ε̇x − ε̇y, γ̇xy)‖`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MohrCoulomb {
+    /// Cohesion `c` (undrained strength `s_u` for Tresca), ≥ 0.
+    pub cohesion: f64,
+    /// Friction angle `φ` in radians, `0 ≤ φ < π/2`.
+    pub friction_angle: f64,
+}
+
+impl MohrCoulomb {
+    /// Mohr–Coulomb with cohesion `c` and friction angle `φ` (radians).
+    pub fn new(cohesion: f64, friction_angle: f64) -> Self {
+        Self {
+            cohesion,
+            friction_angle,
+        }
+    }
+
+    /// Tresca (φ = 0) with undrained strength `s_u`.
+    pub fn tresca(su: f64) -> Self {
+        Self::new(su, 0.0)
+    }
+}
+
+impl YieldCone<D2> for MohrCoulomb {
+    fn stress_form(&self) -> StressForm {
+        let (s, c) = self.friction_angle.sin_cos();
+        StressForm {
+            a: vec![s, s, 0.0, -1.0, 1.0, 0.0, 0.0, 0.0, -SQRT_2],
+            b: vec![2.0 * self.cohesion * c, 0.0, 0.0],
+            cones: vec![ConeKind::SecondOrder(3)],
+        }
+    }
+
+    fn dissipation_form(&self) -> DissipationForm {
+        let (s, c) = self.friction_angle.sin_cos();
+        DissipationForm {
+            n_aux: 1,
+            objective: vec![self.cohesion * c],
+            g: vec![
+                1.0, 1.0, 0.0, // ε̇v − sinφ t = 0
+                0.0, 0.0, 0.0, // t
+                1.0, -1.0, 0.0, // ε̇x − ε̇y
+                0.0, 0.0, SQRT_2, // γ̇xy
+            ],
+            h: vec![-s, 1.0, 0.0, 0.0],
+            cones: vec![ConeKind::Zero(1), ConeKind::SecondOrder(3)],
+        }
+    }
+
+    fn dissipation(&self, e: &[f64]) -> f64 {
+        let (s, c) = self.friction_angle.sin_cos();
+        let ev = e[0] + e[1];
+        let g = (e[0] - e[1]).hypot(SQRT_2 * e[2]);
+        let tol = 1e-12 * (ev.abs() + g);
+        if s == 0.0 {
+            if ev.abs() > tol {
+                f64::INFINITY
+            } else {
+                self.cohesion * g
+            }
+        } else if ev < s * g - tol {
+            f64::INFINITY
+        } else {
+            self.cohesion * c * ev / s
+        }
+    }
+
+    fn yield_function(&self, sigma: &[f64]) -> f64 {
+        let (s, c) = self.friction_angle.sin_cos();
+        let r = (sigma[0] - sigma[1]).hypot(SQRT_2 * sigma[2]);
+        r - (2.0 * self.cohesion * c - (sigma[0] + sigma[1]) * s)
+    }
+}

@@ -1,0 +1,34 @@
+//! # pfem-kernels
+//!
+//! Dimension-generic simplex element and cone kernels for the Particle Finite
+//! Element Method with rigid-plastic materials. No I/O, no MPI, no solver.
+//!
+//! ## Glossary
+//! - `D`: spatial dimension (2 or 3), carried by the [`Dim`] types [`D2`], [`D3`].
+//! - `NSYM = D(D+1)/2`: number of independent components of a symmetric tensor.
+//! - **Mandel order**: symmetric tensors are stored as vectors
+//!   `(a_xx, a_yy, √2 a_xy)` in 2-D and `(a_xx, a_yy, a_zz, √2 a_yz, √2 a_xz, √2 a_xy)`
+//!   in 3-D, so that `σ : ε̇ = σ_M · ε̇_M` (the basis is orthonormal).
+//! - **Nodes**: element nodes are ordered vertices first, then midside nodes
+//!   (for `Tri6`: edge (0,1), (1,2), (2,0); for `Tet10`: (0,1), (1,2), (2,0), (0,3), (1,3), (2,3)).
+//! - **Nodal velocity vectors** are interleaved: `(v_0x, v_0y, v_1x, v_1y, …)`.
+//! - **Sign convention**: tension positive; a cone is written `s = b − A σ ∈ K`.
+//! - **Quadrature**: rules on the reference simplex, weights summing to the
+//!   reference volume (1/2 for the triangle, 1/6 for the tetrahedron).
+//!
+//! Kernels write into caller buffers and never allocate per element.
+#![warn(missing_docs)]
+
+pub mod cone;
+pub mod dim;
+pub mod mass;
+pub mod quadrature;
+pub mod shape;
+pub mod strain_rate;
+
+pub use cone::*;
+pub use dim::*;
+pub use mass::*;
+pub use quadrature::*;
+pub use shape::*;
+pub use strain_rate::*;

@@ -1,0 +1,285 @@
+//! The scene schema (serde).
+
+use serde::{Deserialize, Serialize};
+
+/// A whole scene file.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// Human-readable name, used in output headers.
+    pub name: String,
+    /// Quasi-static (no inertia, limit load of the current geometry) or dynamic.
+    pub mode: Mode,
+    /// Gravity vector `g` in m/s² (default zero: weightless soil).
+    #[serde(default)]
+    pub gravity: [f64; 2],
+    /// Time stepping.
+    pub time: TimeSettings,
+    /// Discretisation: element and alpha-shape.
+    #[serde(default)]
+    pub mesh: MeshSettings,
+    /// Interior-point solver settings.
+    #[serde(default)]
+    pub solver: SolverSettings,
+    /// Output settings.
+    #[serde(default)]
+    pub output: OutputSettings,
+    /// Materials, referenced by name from bodies.
+    pub materials: Vec<Material>,
+    /// Deformable bodies (soil), filled with particles.
+    pub bodies: Vec<Body>,
+    /// Rigid bodies in contact with the soil.
+    #[serde(default)]
+    pub rigid_bodies: Vec<RigidBody>,
+    /// Headline numbers to compute for summary.json.
+    #[serde(default)]
+    pub report: Report,
+}
+
+/// Analysis mode.
+#[derive(Debug, Clone, Copy, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum Mode {
+    /// No inertia: each step is the limit-load problem of the current geometry.
+    QuasiStatic,
+    /// Implicit dynamics with lumped mass.
+    Dynamic,
+}
+
+/// Time stepping.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct TimeSettings {
+    /// Time step Δt in s (> 0).
+    pub dt: f64,
+    /// Number of steps (≥ 1).
+    pub steps: usize,
+}
+
+/// Velocity element.
+#[derive(Debug, Clone, Copy, Deserialize, Serialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum ElementKind {
+    /// Linear velocity, constant stress (locks for incompressible flow).
+    T3,
+    /// Quadratic velocity, linear stress at the vertices (validated path).
+    #[default]
+    T6,
+}
+
+/// Discretisation settings.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct MeshSettings {
+    /// Velocity element.
+    pub element: ElementKind,
+    /// Alpha-shape parameter α: triangles with circumradius > α·h are removed.
+    pub alpha: f64,
+    /// Relative deterministic jitter of lattice particles (× local spacing).
+    pub jitter: f64,
+}
+
+impl Default for MeshSettings {
+    fn default() -> Self {
+        Self {
+            element: ElementKind::T6,
+            alpha: 1.3,
+            jitter: 1e-6,
+        }
+    }
+}
+
+/// Linear solver used inside Clarabel's interior-point iterations.
+#[derive(Debug, Clone, Copy, Deserialize, Serialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum LinearSolver {
+    /// QDLDL (Clarabel's built-in sparse LDLᵀ).
+    #[default]
+    Qdldl,
+    /// faer's sparse LDLᵀ.
+    Faer,
+}
+
+/// Interior-point solver settings.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct SolverSettings {
+    /// Linear solver for the KKT systems.
+    pub linear_solver: LinearSolver,
+    /// Feasibility and gap tolerance (absolute and relative).
+    pub tolerance: f64,
+    /// Maximum number of interior-point iterations.
+    pub max_iter: u32,
+}
+
+impl Default for SolverSettings {
+    fn default() -> Self {
+        Self {
+            linear_solver: LinearSolver::Qdldl,
+            tolerance: 1e-8,
+            max_iter: 200,
+        }
+    }
+}
+
+/// Output settings.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct OutputSettings {
+    /// Write a VTK file every `every` steps (and always after the last step).
+    pub every: usize,
+    /// Write VTK files at all.
+    pub vtk: bool,
+    /// zlib-compress VTK data arrays.
+    pub compress: bool,
+}
+
+impl Default for OutputSettings {
+    fn default() -> Self {
+        Self {
+            every: 1,
+            vtk: true,
+            compress: false,
+        }
+    }
+}
+
+/// Yield criterion.
+#[derive(Debug, Clone, Copy, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum Model {
+    /// Tresca (φ = 0), cohesion = undrained strength.
+    Tresca,
+    /// Plane-strain Mohr–Coulomb.
+    MohrCoulomb,
+    /// Drucker–Prager matched to plane-strain Mohr–Coulomb.
+    DruckerPrager,
+}
+
+/// A material.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Material {
+    /// Name referenced by bodies.
+    pub name: String,
+    /// Yield criterion.
+    pub model: Model,
+    /// Cohesion c in Pa (≥ 0).
+    pub cohesion: f64,
+    /// Friction angle φ in degrees (0 ≤ φ < 90; must be 0 for Tresca).
+    #[serde(default)]
+    pub friction_angle: f64,
+    /// Dilation angle ψ in degrees (0 ≤ ψ ≤ φ); defaults to φ (associated flow).
+    #[serde(default)]
+    pub dilation_angle: Option<f64>,
+    /// Density ρ in kg/m³ (≥ 0; > 0 in dynamic mode).
+    #[serde(default)]
+    pub density: f64,
+}
+
+/// A point `[x, y]`.
+pub type Point = [f64; 2];
+
+/// A planar shape.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(rename_all = "lowercase", deny_unknown_fields)]
+pub enum Shape {
+    /// Axis-aligned rectangle.
+    Rectangle {
+        /// Lower-left corner.
+        min: Point,
+        /// Upper-right corner.
+        max: Point,
+    },
+    /// Simple polygon, counter-clockwise or clockwise.
+    Polygon {
+        /// Vertices in order (≥ 3).
+        points: Vec<Point>,
+    },
+    /// Circle.
+    Circle {
+        /// Centre.
+        center: Point,
+        /// Radius (> 0).
+        radius: f64,
+    },
+}
+
+/// A zone where particles are finer.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Refinement {
+    /// Centre of the zone.
+    pub center: Point,
+    /// Radius within which the fine spacing applies.
+    #[serde(default)]
+    pub radius: f64,
+    /// Particle spacing inside the zone (> 0, < the body's spacing).
+    pub spacing: f64,
+    /// Growth of the spacing per unit distance outside the zone (> 0).
+    #[serde(default = "default_grading")]
+    pub grading: f64,
+}
+
+fn default_grading() -> f64 {
+    0.5
+}
+
+/// A deformable body filled with particles on a triangular lattice.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Body {
+    /// Name.
+    pub name: String,
+    /// Material name.
+    pub material: String,
+    /// Shape (rectangle or polygon).
+    pub shape: Shape,
+    /// Base particle spacing h (> 0).
+    pub spacing: f64,
+    /// Initial velocity.
+    #[serde(default)]
+    pub velocity: [f64; 2],
+    /// Zones of finer spacing.
+    #[serde(default)]
+    pub refine: Vec<Refinement>,
+}
+
+/// Soil–body interface.
+#[derive(Debug, Clone, Copy, Deserialize, Serialize, PartialEq)]
+#[serde(rename_all = "lowercase", deny_unknown_fields)]
+pub enum Interface {
+    /// Frictionless: normal non-penetration only.
+    Smooth,
+    /// Fully rough: tangential velocity tied while in contact.
+    Rough,
+    /// Coulomb friction with coefficient μ.
+    Friction(f64),
+    /// Adhesive (Tresca) interface: `|p_t| ≤ a·c` per unit length, a the fraction.
+    Adhesion(f64),
+}
+
+/// A rigid body.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RigidBody {
+    /// Name.
+    pub name: String,
+    /// Shape.
+    pub shape: Shape,
+    /// Prescribed velocity (zero for a fixed wall).
+    #[serde(default)]
+    pub velocity: [f64; 2],
+    /// Interface with the soil.
+    pub interface: Interface,
+}
+
+/// Headline numbers to report in summary.json.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq, Default)]
+#[serde(deny_unknown_fields)]
+pub struct Report {
+    /// Rigid body whose force gives `bearing_capacity_factor = F/(c·B)`, with
+    /// B its width across the direction of motion and c the cohesion of the
+    /// soil it touches.
+    pub bearing_capacity: Option<String>,
+}
