@@ -1,5 +1,7 @@
 //! Spatial dimension as a type.
 
+use crate::quadrature::{QuadRule, TET_KEAST_11, TRI_SIX_POINT};
+
 mod sealed {
     pub trait Sealed {}
     impl Sealed for super::D2 {}
@@ -17,6 +19,10 @@ pub trait Dim: sealed::Sealed + Copy + Clone + Send + Sync + 'static {
     const OFF_DIAGONAL: &'static [(usize, usize)];
     /// Measure of the reference simplex: 1/2 in 2-D, 1/6 in 3-D.
     const REFERENCE_MEASURE: f64;
+    /// A degree-4 rule on the reference simplex ([`TRI_SIX_POINT`] in 2-D,
+    /// [`TET_KEAST_11`] in 3-D): exact for the consistent mass `∫ N_a N_b`
+    /// of linear and quadratic elements. Default of [`crate::Element::MASS_RULE`].
+    const DEGREE4_RULE: QuadRule;
 
     /// Inverts the `D × D` row-major matrix `m` into `inv`; returns `det m`.
     /// `inv` is left unspecified when the determinant is zero.
@@ -35,6 +41,7 @@ impl Dim for D2 {
     const NSYM: usize = 3;
     const OFF_DIAGONAL: &'static [(usize, usize)] = &[(0, 1)];
     const REFERENCE_MEASURE: f64 = 0.5;
+    const DEGREE4_RULE: QuadRule = TRI_SIX_POINT;
 
     fn invert(m: &[f64], inv: &mut [f64]) -> f64 {
         let det = m[0] * m[3] - m[1] * m[2];
@@ -51,6 +58,7 @@ impl Dim for D3 {
     const NSYM: usize = 6;
     const OFF_DIAGONAL: &'static [(usize, usize)] = &[(1, 2), (0, 2), (0, 1)];
     const REFERENCE_MEASURE: f64 = 1.0 / 6.0;
+    const DEGREE4_RULE: QuadRule = TET_KEAST_11;
 
     fn invert(m: &[f64], inv: &mut [f64]) -> f64 {
         let c00 = m[4] * m[8] - m[5] * m[7];

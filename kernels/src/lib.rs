@@ -17,7 +17,21 @@
 //!   reference volume (1/2 for the triangle, 1/6 for the tetrahedron).
 //!
 //! Kernels write into caller buffers and never allocate per element.
+//!
+//! ## Contents
+//! - Elements ([`Element`]): [`Tri3`], [`Tri6`], [`Tet4`], [`Tet10`]; geometry
+//!   and strain rates: [`affine_jacobian`], [`physical_gradients`],
+//!   [`strain_rate_operator`], [`linear_stress_operators`].
+//! - Quadrature ([`QuadRule`]): [`TRI_CENTROID`], [`TRI_MIDPOINTS`],
+//!   [`TRI_SIX_POINT`], [`TET_CENTROID`], [`TET_FOUR_POINT`], [`TET_KEAST_11`].
+//! - Mass: [`hrz_lumped_fractions`], [`TRI6_HRZ_FRACTIONS`].
+//! - Yield cones ([`YieldCone`]): [`MohrCoulomb`] (plane strain, Tresca at
+//!   φ = 0), [`DruckerPrager`] (2-D plane strain and 3-D); dual map
+//!   [`stress_from_multipliers`].
+//! - Contact cones: [`ContactCone`], [`contact_rows`], [`contact_force`].
 #![warn(missing_docs)]
+// Tests transcribe index formulas (Σ_j ∂N_a/∂ξ_j …) directly.
+#![cfg_attr(test, allow(clippy::needless_range_loop))]
 
 pub mod cone;
 pub mod dim;
@@ -25,6 +39,8 @@ pub mod mass;
 pub mod quadrature;
 pub mod shape;
 pub mod strain_rate;
+#[cfg(test)]
+mod testing;
 
 pub use cone::*;
 pub use dim::*;
