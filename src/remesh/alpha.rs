@@ -1,0 +1,185 @@
+//! Delaunay triangulation and alpha-shape filter, per part and globally.
+
+use delaunator::{triangulate, Point};
+use rayon::prelude::*;
+
+use crate::partition::{build_parts, PartCloud};
+
+/// Relative area below which a triangle is degenerate: `A ≤ 1e-14·h̄²`.
+pub const DEGENERATE_AREA: f64 = 1e-14;
+
+/// Relative margin added to the halo width `2·α·h_max` in [`mesh`],
+/// against round-off in the circumradius.
+const HALO_MARGIN: f64 = 1e-9;
+
+/// Triangles owned by one part: Delaunay triangulation (delaunator) of the
+/// part's local points, then the alpha-shape filter.
+///
+/// A triangle is kept iff, with `h̄` the mean of its vertices' `h`:
+/// * circumradius `R = abc/(4A) ≤ α·h̄`,
+/// * area `A > 1e-14·h̄²` ([`DEGENERATE_AREA`]),
+/// * `exclude(centroid)` is false (pass "inside a rigid body", or
+///   `&|_| false`),
+/// * its lowest-id vertex is owned (`local index < cloud.n_owned`).
+///
+/// Returns id triples `[a, b, c]`, counter-clockwise (positive signed
+/// area, `y` up), rotated so that `a` is the lowest id, sorted ascending.
+/// All filter quantities are computed from the vertices in a canonical
+/// order (lowest id, then the other two by id), so the decision for a
+/// triangle does not depend on which part makes it. Reads only the local
+/// arrays of `cloud` (MPI-ready). See the [module doc](crate::remesh) for
+/// why a halo of `2·α·h_max` makes the parts' triangles add up to the
+/// serial mesh.
+///
+/// Ids must be unique within the cloud.
+pub fn mesh_part(
+    cloud: &PartCloud,
+    alpha: f64,
+    exclude: &dyn Fn([f64; 2]) -> bool,
+) -> Vec<[u64; 3]> {
+    let n = cloud.len();
+    debug_assert_eq!(cloud.pos.len(), n);
+    debug_assert_eq!(cloud.h.len(), n);
+    if n < 3 || cloud.n_owned == 0 {
+        return Vec::new();
+    }
+    let points: Vec<Point> = cloud.pos.iter().map(|&[x, y]| Point { x, y }).collect();
+    let tri = triangulate(&points);
+    let mut out: Vec<[u64; 3]> = tri
+        .triangles
+        .chunks_exact(3)
+        .filter_map(|t| keep_triangle(cloud, [t[0], t[1], t[2]], alpha, exclude))
+        .collect();
+    out.sort_unstable();
+    out
+}
+
+/// The canonical id triple of local triangle `t` if it passes the filter.
+fn keep_triangle(
+    cloud: &PartCloud,
+    t: [usize; 3],
+    alpha: f64,
+    exclude: &dyn Fn([f64; 2]) -> bool,
+) -> Option<[u64; 3]> {
+    // Canonical vertex order: by id.
+    let mut v = t;
+    v.sort_unstable_by_key(|&l| cloud.ids[l]);
+    let [p, q, r] = v;
+    if p >= cloud.n_owned {
+        return None;
+    }
+    let (xp, xq, xr) = (cloud.pos[p], cloud.pos[q], cloud.pos[r]);
+    let e1 = [xq[0] - xp[0], xq[1] - xp[1]];
+    let e2 = [xr[0] - xp[0], xr[1] - xp[1]];
+    let cross = e1[0] * e2[1] - e1[1] * e2[0];
+    let area = 0.5 * cross.abs();
+    let h_mean = (cloud.h[p] + cloud.h[q] + cloud.h[r]) / 3.0;
+    if !(area > DEGENERATE_AREA * h_mean * h_mean) {
+        return None;
+    }
+    // R = abc / (4A)  ≤  α·h̄
+    let e3 = [xr[0] - xq[0], xr[1] - xq[1]];
+    let len = |e: [f64; 2]| e[0].hypot(e[1]);
+    let abc = len(e1) * len(e2) * len(e3);
+    if !(abc <= 4.0 * area * alpha * h_mean) {
+        return None;
+    }
+    let centroid = [(xp[0] + xq[0] + xr[0]) / 3.0, (xp[1] + xq[1] + xr[1]) / 3.0];
+    if exclude(centroid) {
+        return None;
+    }
+    let (a, b, c) = (cloud.ids[p], cloud.ids[q], cloud.ids[r]);
+    Some(if cross > 0.0 { [a, b, c] } else { [a, c, b] })
+}
+
+/// The alpha-shape mesh of the whole cloud, built in `parts` parts.
+///
+/// Partitions with [`build_parts`] using a halo of width `2·α·h_max`
+/// (`h_max = max h`, plus a `1e-9` relative margin), meshes the parts in
+/// parallel with [`mesh_part`] (rayon), concatenates and sorts. The result
+/// is the canonical serial mesh: identical for every `parts ≥ 1`.
+///
+/// `ids`, `pos`, `h` are the global arrays (length `N`, ids unique, `h`
+/// from [`local_spacing`](super::local_spacing)).
+///
+/// # Panics
+/// If the array lengths differ or `parts == 0`.
+pub fn mesh(
+    ids: &[u64],
+    pos: &[[f64; 2]],
+    h: &[f64],
+    parts: usize,
+    alpha: f64,
+    exclude: &(dyn Fn([f64; 2]) -> bool + Sync),
+) -> Vec<[u64; 3]> {
+    let h_max = h
+        .iter()
+        .copied()
+        .filter(|x| x.is_finite())
+        .fold(0.0, f64::max);
+    let width = 2.0 * alpha * h_max * (1.0 + HALO_MARGIN);
+    let clouds = build_parts(ids, pos, h, parts, width);
+    let per_part: Vec<Vec<[u64; 3]>> = clouds
+        .par_iter()
+        .map(|c| mesh_part(c, alpha, exclude))
+        .collect();
+    let mut all: Vec<[u64; 3]> = per_part.concat();
+    all.sort_unstable();
+    debug_assert!(
+        all.windows(2).all(|w| w[0] != w[1]),
+        "a triangle is owned by two parts"
+    );
+    all
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cloud(pos: Vec<[f64; 2]>, ids: Vec<u64>, h: f64, n_owned: usize) -> PartCloud {
+        let n = pos.len();
+        PartCloud {
+            ids,
+            pos,
+            h: vec![h; n],
+            n_owned,
+        }
+    }
+
+    #[test]
+    fn single_triangle_is_ccw_lowest_first() {
+        // Clockwise input order, lowest id in the middle.
+        let c = cloud(
+            vec![[0.0, 0.0], [0.0, 1.0], [1.0, 0.0]],
+            vec![30, 10, 20],
+            1.0,
+            3,
+        );
+        // R = √2/2 ≈ 0.707 for the right isosceles triangle.
+        assert_eq!(mesh_part(&c, 0.71, &|_| false), vec![[10, 30, 20]]);
+        assert!(mesh_part(&c, 0.70, &|_| false).is_empty());
+        assert!(mesh_part(&c, 1.0, &|x| x[0] < 0.5).is_empty());
+    }
+
+    #[test]
+    fn ownership_follows_lowest_id() {
+        let pos = vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]];
+        // Local index 0 owned (id 5) but the lowest id (1) is a halo point.
+        let c = cloud(pos.clone(), vec![5, 2, 1], 1.0, 1);
+        assert!(mesh_part(&c, 1.0, &|_| false).is_empty());
+        let c = cloud(pos, vec![1, 5, 2], 1.0, 1);
+        assert_eq!(mesh_part(&c, 1.0, &|_| false), vec![[1, 5, 2]]);
+    }
+
+    #[test]
+    fn degenerate_triangles_are_dropped() {
+        // Nearly collinear: area ~ 5e-16 < 1e-14·h².
+        let c = cloud(
+            vec![[0.0, 0.0], [1.0, 1e-15], [2.0, 0.0]],
+            vec![0, 1, 2],
+            1.0,
+            3,
+        );
+        assert!(mesh_part(&c, 1e30, &|_| false).is_empty());
+    }
+}
