@@ -1,0 +1,421 @@
+//! Line charts (`.png` or `.svg`) drawn with plotters.
+//!
+//! Text needs a TrueType font, registered with plotters at run time as
+//! `"sans-serif"`. It is looked up once per process: `$PFEM_FONT` if set,
+//! then DejaVu Sans / Liberation Sans at their usual Debian, Arch and Fedora
+//! paths, then the first few `.ttf` files under `/usr/share/fonts`. Without a
+//! font the chart is still drawn — frame, lines and markers, no text — and
+//! [`ChartText::Omitted`] says so.
+
+use super::{tmp_path, write_bytes_atomic, OutputError};
+use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::{register_font, FontStyle};
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+/// Chart size in pixels (width, height).
+pub const CHART_SIZE: (u32, u32) = (1000, 700);
+
+/// One named curve: `(x, y)` points drawn in the given order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Series2 {
+    /// Legend entry.
+    pub name: String,
+    /// The curve's points.
+    pub points: Vec<(f64, f64)>,
+}
+
+/// Whether a chart's text (title, axis labels, ticks, legend) was drawn.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum ChartText {
+    /// Text drawn with the font loaded from this file.
+    Drawn {
+        /// The font file used.
+        font: PathBuf,
+    },
+    /// No usable font was found: the chart has lines, markers and a frame
+    /// but no text.
+    Omitted,
+}
+
+/// Draws `series` as lines with circular markers, a legend, a title and axis
+/// labels into a 1000 × 700 chart at `path`; the format follows the
+/// extension (`.png` or `.svg`, case-insensitive). `log_x` / `log_y` make an
+/// axis logarithmic. The file is written atomically (PNG via a temporary
+/// `NAME.tmp.png` sibling, SVG via `NAME.tmp`).
+///
+/// Axis ranges cover all points with a 5 % margin (a factor on log axes);
+/// with no points at all they are [0, 1] (linear) or [1, 10] (log).
+///
+/// # Errors
+/// [`OutputError::LogAxis`] naming the series with a value ≤ 0 on a log axis;
+/// [`OutputError::InvalidData`] for a non-finite value or an unknown
+/// extension; [`OutputError::Chart`] / [`OutputError::Io`] when drawing or
+/// writing fails.
+pub fn line_chart(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series2],
+    log_x: bool,
+    log_y: bool,
+) -> Result<ChartText, OutputError> {
+    let font = font();
+    let labels = Labels {
+        title,
+        x_label,
+        y_label,
+        text: font.is_some(),
+    };
+    render(path, &labels, series, log_x, log_y)?;
+    Ok(match font {
+        Some(f) => ChartText::Drawn {
+            font: f.to_path_buf(),
+        },
+        None => ChartText::Omitted,
+    })
+}
+
+struct Labels<'a> {
+    title: &'a str,
+    x_label: &'a str,
+    y_label: &'a str,
+    /// Draw text at all (a font is registered).
+    text: bool,
+}
+
+#[derive(Clone, Copy)]
+enum Format {
+    Png,
+    Svg,
+}
+
+fn render(
+    path: &Path,
+    labels: &Labels,
+    series: &[Series2],
+    log_x: bool,
+    log_y: bool,
+) -> Result<(), OutputError> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    let format = match ext.as_deref() {
+        Some("png") => Format::Png,
+        Some("svg") => Format::Svg,
+        _ => {
+            return Err(OutputError::invalid(
+                path,
+                "chart file name must end in .png or .svg",
+            ))
+        }
+    };
+    validate(path, series, log_x, log_y)?;
+    let x = axis_range(
+        series.iter().flat_map(|s| s.points.iter().map(|p| p.0)),
+        log_x,
+    );
+    let y = axis_range(
+        series.iter().flat_map(|s| s.points.iter().map(|p| p.1)),
+        log_y,
+    );
+    let chart_err = |message: String| OutputError::Chart {
+        path: path.to_path_buf(),
+        message,
+    };
+    match format {
+        Format::Png => {
+            let mut name = tmp_path(path).into_os_string();
+            name.push(".png");
+            let tmp = PathBuf::from(name);
+            let result = (|| {
+                {
+                    let root = BitMapBackend::new(&tmp, CHART_SIZE).into_drawing_area();
+                    draw_axes(&root, x, y, log_x, log_y, labels, series).map_err(chart_err)?;
+                    root.present().map_err(|e| chart_err(e.to_string()))?;
+                }
+                std::fs::rename(&tmp, path).map_err(|e| OutputError::io(path, e))
+            })();
+            if result.is_err() {
+                let _ = std::fs::remove_file(&tmp);
+            }
+            result
+        }
+        Format::Svg => {
+            let mut text = String::new();
+            {
+                let root = SVGBackend::with_string(&mut text, CHART_SIZE).into_drawing_area();
+                draw_axes(&root, x, y, log_x, log_y, labels, series).map_err(chart_err)?;
+                root.present().map_err(|e| chart_err(e.to_string()))?;
+            }
+            write_bytes_atomic(path, text.as_bytes())
+        }
+    }
+}
+
+/// Picks linear or log coordinates for each axis.
+fn draw_axes<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+    log_x: bool,
+    log_y: bool,
+    labels: &Labels,
+    series: &[Series2],
+) -> Result<(), String> {
+    match (log_x, log_y) {
+        (false, false) => draw(root, x0..x1, y0..y1, labels, series),
+        (true, false) => draw(root, (x0..x1).log_scale(), y0..y1, labels, series),
+        (false, true) => draw(root, x0..x1, (y0..y1).log_scale(), labels, series),
+        (true, true) => draw(
+            root,
+            (x0..x1).log_scale(),
+            (y0..y1).log_scale(),
+            labels,
+            series,
+        ),
+    }
+}
+
+/// Line colours (the "tab10" palette), cycled.
+const COLOURS: [RGBColor; 10] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
+];
+
+fn draw<DB, XS, YS>(
+    root: &DrawingArea<DB, Shift>,
+    x_spec: XS,
+    y_spec: YS,
+    labels: &Labels,
+    series: &[Series2],
+) -> Result<(), String>
+where
+    DB: DrawingBackend,
+    XS: AsRangedCoord<Value = f64>,
+    YS: AsRangedCoord<Value = f64>,
+    XS::CoordDescType: ValueFormatter<f64>,
+    YS::CoordDescType: ValueFormatter<f64>,
+{
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    root.fill(&WHITE).map_err(e)?;
+    let mut builder = ChartBuilder::on(root);
+    builder.margin(20);
+    if labels.text {
+        builder
+            .caption(labels.title, ("sans-serif", 28))
+            .x_label_area_size(50)
+            .y_label_area_size(80);
+    }
+    let mut chart = builder.build_cartesian_2d(x_spec, y_spec).map_err(e)?;
+    if labels.text {
+        chart
+            .configure_mesh()
+            .x_desc(labels.x_label)
+            .y_desc(labels.y_label)
+            .axis_desc_style(("sans-serif", 20))
+            .label_style(("sans-serif", 16))
+            .draw()
+            .map_err(e)?;
+    } else {
+        let (w, h) = chart.plotting_area().dim_in_pixel();
+        chart
+            .plotting_area()
+            .strip_coord_spec()
+            .draw(&Rectangle::new(
+                [(0, 0), (w as i32 - 1, h as i32 - 1)],
+                BLACK.stroke_width(1),
+            ))
+            .map_err(e)?;
+    }
+    for (k, s) in series.iter().enumerate() {
+        let colour = COLOURS[k % COLOURS.len()];
+        let anno = chart
+            .draw_series(LineSeries::new(
+                s.points.iter().copied(),
+                colour.stroke_width(2),
+            ))
+            .map_err(e)?;
+        if labels.text {
+            anno.label(s.name.as_str()).legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+            });
+        }
+        chart
+            .draw_series(s.points.iter().map(|&p| Circle::new(p, 4, colour.filled())))
+            .map_err(e)?;
+    }
+    if labels.text && !series.is_empty() {
+        chart
+            .configure_series_labels()
+            .label_font(("sans-serif", 16))
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(e)?;
+    }
+    Ok(())
+}
+
+fn validate(path: &Path, series: &[Series2], log_x: bool, log_y: bool) -> Result<(), OutputError> {
+    for s in series {
+        for &(x, y) in &s.points {
+            if !x.is_finite() || !y.is_finite() {
+                return Err(OutputError::invalid(
+                    path,
+                    format!("series `{}` has the non-finite point ({x}, {y})", s.name),
+                ));
+            }
+            for (log, axis, value) in [(log_x, "x", x), (log_y, "y", y)] {
+                if log && value <= 0.0 {
+                    return Err(OutputError::LogAxis {
+                        path: path.to_path_buf(),
+                        series: s.name.clone(),
+                        axis,
+                        value,
+                    });
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Data range with a margin; values are finite (and positive when `log`).
+fn axis_range(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
+    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+        (lo.min(v), hi.max(v))
+    });
+    if lo > hi {
+        return if log { (1.0, 10.0) } else { (0.0, 1.0) };
+    }
+    if log {
+        let ratio = if hi > lo { (hi / lo).powf(0.05) } else { 2.0 };
+        (lo / ratio, hi * ratio)
+    } else {
+        let pad = if hi > lo {
+            0.05 * (hi - lo)
+        } else if lo != 0.0 {
+            0.1 * lo.abs()
+        } else {
+            1.0
+        };
+        (lo - pad, hi + pad)
+    }
+}
+
+/// The font registered as `"sans-serif"`, searched for and loaded once.
+fn font() -> Option<&'static Path> {
+    static FONT: OnceLock<Option<PathBuf>> = OnceLock::new();
+    FONT.get_or_init(|| {
+        font_candidates().into_iter().find(|candidate| {
+            let Ok(bytes) = std::fs::read(candidate) else {
+                return false;
+            };
+            // plotters keeps fonts for the life of the process.
+            let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
+            register_font("sans-serif", FontStyle::Normal, bytes).is_ok()
+        })
+    })
+    .as_deref()
+}
+
+/// Font files to try, best first: `$PFEM_FONT`, known sans fonts, then up to
+/// five `.ttf` files found under `/usr/share/fonts` (sans faces first).
+fn font_candidates() -> Vec<PathBuf> {
+    let mut out: Vec<PathBuf> = std::env::var_os("PFEM_FONT")
+        .map(PathBuf::from)
+        .into_iter()
+        .collect();
+    out.extend(
+        [
+            "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
+            "/usr/share/fonts/TTF/DejaVuSans.ttf",
+            "/usr/share/fonts/dejavu/DejaVuSans.ttf",
+            "/usr/share/fonts/dejavu-sans-fonts/DejaVuSans.ttf",
+            "/usr/share/fonts/truetype/liberation/LiberationSans-Regular.ttf",
+            "/usr/share/fonts/liberation-sans/LiberationSans-Regular.ttf",
+        ]
+        .iter()
+        .map(PathBuf::from)
+        .filter(|p| p.is_file()),
+    );
+    let mut found = Vec::new();
+    collect_ttf(Path::new("/usr/share/fonts"), 4, &mut found);
+    found.sort_by_key(|p| {
+        let name = p
+            .file_name()
+            .unwrap_or_default()
+            .to_string_lossy()
+            .to_string();
+        (!name.contains("Sans"), name.len(), name)
+    });
+    out.extend(found.into_iter().take(5));
+    out
+}
+
+fn collect_ttf(dir: &Path, depth: usize, out: &mut Vec<PathBuf>) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let p = entry.path();
+        if p.is_dir() {
+            if depth > 0 {
+                collect_ttf(&p, depth - 1, out);
+            }
+        } else if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("ttf")) {
+            out.push(p);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// No test in this binary registers a font, so this also shows that the
+    /// text-free path never asks plotters for one.
+    #[test]
+    fn chart_without_text_is_drawn() {
+        let dir = std::env::temp_dir().join(format!("pfem_chart_notext_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("c.png");
+        let labels = Labels {
+            title: "t",
+            x_label: "x",
+            y_label: "y",
+            text: false,
+        };
+        let s = [Series2 {
+            name: "a".into(),
+            points: vec![(1.0, 1.0), (2.0, 4.0), (3.0, 9.0)],
+        }];
+        render(&path, &labels, &s, true, true).unwrap();
+        let bytes = std::fs::read(&path).unwrap();
+        assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn axis_ranges() {
+        assert_eq!(axis_range([0.0, 10.0].into_iter(), false), (-0.5, 10.5));
+        assert_eq!(axis_range([3.0].into_iter(), false), (2.7, 3.3));
+        assert_eq!(axis_range(std::iter::empty(), true), (1.0, 10.0));
+        let (lo, hi) = axis_range([1.0, 100.0].into_iter(), true);
+        assert!((lo - 1.0 / 100f64.powf(0.05)).abs() < 1e-15);
+        assert!((hi - 100.0 * 100f64.powf(0.05)).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,104 @@
+//! `history.csv`: one row of numbers per step.
+
+use super::OutputError;
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+/// A CSV log with a fixed header, flushed after every row.
+///
+/// Values are formatted with Rust's `{}` for `f64` (shortest text that
+/// parses back to the same bits; `NaN`, `inf`, `-inf` for non-finite
+/// values), so the file is deterministic and round-trips exactly.
+#[derive(Debug)]
+pub struct History {
+    path: PathBuf,
+    columns: usize,
+    rows: usize,
+    out: BufWriter<File>,
+}
+
+impl History {
+    /// Creates (truncating) `path` and writes the header line.
+    ///
+    /// # Errors
+    /// [`OutputError::InvalidData`] if `columns` is empty or a name is empty
+    /// or contains a comma, quote or line break; [`OutputError::Io`] on I/O
+    /// failure.
+    pub fn create(path: &Path, columns: &[&str]) -> Result<Self, OutputError> {
+        if columns.is_empty() {
+            return Err(OutputError::invalid(
+                path,
+                "a history needs at least one column",
+            ));
+        }
+        for (k, c) in columns.iter().enumerate() {
+            if c.is_empty() || c.contains([',', '"', '\n', '\r']) {
+                return Err(OutputError::invalid(
+                    path,
+                    format!("column {k} name {c:?} is empty or contains , \" or a line break"),
+                ));
+            }
+        }
+        let file = File::create(path).map_err(|e| OutputError::io(path, e))?;
+        let mut history = History {
+            path: path.to_path_buf(),
+            columns: columns.len(),
+            rows: 0,
+            out: BufWriter::new(file),
+        };
+        let header = columns.join(",");
+        history.write_line(&header)?;
+        Ok(history)
+    }
+
+    /// Appends one row and flushes it to the file.
+    ///
+    /// # Errors
+    /// [`OutputError::ColumnCount`] if `values.len()` differs from the
+    /// number of columns (nothing is written); [`OutputError::Io`] on I/O
+    /// failure.
+    pub fn row(&mut self, values: &[f64]) -> Result<(), OutputError> {
+        if values.len() != self.columns {
+            return Err(OutputError::ColumnCount {
+                path: self.path.clone(),
+                expected: self.columns,
+                found: values.len(),
+            });
+        }
+        let mut line = String::with_capacity(values.len() * 12);
+        for (k, v) in values.iter().enumerate() {
+            if k > 0 {
+                line.push(',');
+            }
+            line.push_str(&v.to_string());
+        }
+        self.write_line(&line)?;
+        self.rows += 1;
+        Ok(())
+    }
+
+    /// The file being written.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Number of columns in the header.
+    pub fn columns(&self) -> usize {
+        self.columns
+    }
+
+    /// Number of data rows written so far.
+    pub fn rows(&self) -> usize {
+        self.rows
+    }
+
+    fn write_line(&mut self, line: &str) -> Result<(), OutputError> {
+        let path = &self.path;
+        self.out
+            .write_all(line.as_bytes())
+            .and_then(|()| self.out.write_all(b"\n"))
+            .and_then(|()| self.out.flush())
+            .map_err(|e| OutputError::io(path, e))
+    }
+}

@@ -1,0 +1,278 @@
+//! VTK XML unstructured grids (`.vtu`): linear and quadratic triangle meshes,
+//! and rigid-body outlines as polygons.
+//!
+//! Points are written with 3 components (z = 0 in 2-D), all arrays as
+//! `Float64`, connectivity as `UInt64` with end offsets (no leading 0), and
+//! binary data inline in base64, optionally zlib-compressed.
+
+use super::{write_bytes_atomic, OutputError};
+use std::path::Path;
+use vtkio::model::{
+    Attribute, Attributes, ByteOrder, CellType, Cells, DataArray, DataSet, UnstructuredGridPiece,
+    Version, VertexNumbers, Vtk,
+};
+use vtkio::xml::Compressor;
+
+/// zlib level used when compression is requested (DESIGN §9: 80k points
+/// write in ≈ 0.5 s at a fifth of the raw size).
+const ZLIB_LEVEL: u32 = 6;
+
+/// A named point or cell array: `data` holds `components` values per point
+/// (or cell), entry-major: `data[i * components + c]`.
+///
+/// Components are written as given (a 2-D velocity has 2, a 2-D symmetric
+/// stress in Voigt order `[σxx, σyy, σxy]` has 3); pad to 3 / 9 yourself if
+/// ParaView should treat the array as a vector / tensor.
+#[derive(Clone, Copy, Debug)]
+pub struct Field<'a> {
+    /// Array name as shown in ParaView; unique within its location.
+    pub name: &'a str,
+    /// Values per point or cell (≥ 1).
+    pub components: usize,
+    /// `components × count` values.
+    pub data: &'a [f64],
+}
+
+/// Writes a mesh of linear triangles (VTK_TRIANGLE = 5) to `path` (`.vtu`).
+///
+/// Shapes: `points` n × 2; `triangles` m × 3 point indices; each point field
+/// `components × n` values, each cell field `components × m` values.
+/// With `compress` the binary arrays are zlib-compressed.
+///
+/// # Errors
+/// [`OutputError::FieldLength`] for a field of the wrong length,
+/// [`OutputError::PointIndex`] for a triangle referring to a missing point,
+/// [`OutputError::InvalidData`] for an empty, duplicate or zero-component
+/// field, [`OutputError::Vtk`] / [`OutputError::Io`] when writing fails.
+/// Nothing is written when validation fails.
+pub fn write_mesh_vtu(
+    path: &Path,
+    points: &[[f64; 2]],
+    triangles: &[[u32; 3]],
+    point_fields: &[Field],
+    cell_fields: &[Field],
+    compress: bool,
+) -> Result<(), OutputError> {
+    let connectivity: Vec<u64> = triangles.iter().flatten().map(|&i| u64::from(i)).collect();
+    let grid = Grid::uniform(connectivity, 3, CellType::Triangle);
+    write_grid(path, points, grid, point_fields, cell_fields, compress)
+}
+
+/// Writes a mesh of quadratic triangles (VTK_QUADRATIC_TRIANGLE = 22) to
+/// `path` (`.vtu`).
+///
+/// Node order per cell: vertices 0, 1, 2, then midside nodes of edges
+/// (0,1), (1,2), (2,0) — the same order as VTK's. Shapes and errors as for
+/// [`write_mesh_vtu`], with `tri6` m × 6 point indices.
+///
+/// # Errors
+/// As for [`write_mesh_vtu`].
+pub fn write_quadratic_vtu(
+    path: &Path,
+    points: &[[f64; 2]],
+    tri6: &[[u32; 6]],
+    point_fields: &[Field],
+    cell_fields: &[Field],
+    compress: bool,
+) -> Result<(), OutputError> {
+    let connectivity: Vec<u64> = tri6.iter().flatten().map(|&i| u64::from(i)).collect();
+    let grid = Grid::uniform(connectivity, 6, CellType::QuadraticTriangle);
+    write_grid(path, points, grid, point_fields, cell_fields, compress)
+}
+
+/// Writes closed outlines (rigid bodies) as VTK_POLYGON (= 7) cells to
+/// `path` (`.vtu`), uncompressed.
+///
+/// Each outline is one polygon whose closing edge is implicit; if an outline
+/// repeats its first vertex at the end, the repeat is dropped. Each cell field
+/// has `components × outlines.len()` values.
+///
+/// # Errors
+/// [`OutputError::InvalidData`] for an outline with fewer than 3 vertices;
+/// otherwise as for [`write_mesh_vtu`].
+pub fn write_polylines_vtu(
+    path: &Path,
+    outlines: &[Vec<[f64; 2]>],
+    cell_fields: &[Field],
+) -> Result<(), OutputError> {
+    let mut points = Vec::new();
+    let mut connectivity = Vec::new();
+    let mut offsets = Vec::with_capacity(outlines.len());
+    for (k, outline) in outlines.iter().enumerate() {
+        let mut n = outline.len();
+        if n > 1 && outline[0] == outline[n - 1] {
+            n -= 1;
+        }
+        if n < 3 {
+            return Err(OutputError::invalid(
+                path,
+                format!("outline {k} has {n} distinct vertices, a polygon needs at least 3"),
+            ));
+        }
+        for p in &outline[..n] {
+            connectivity.push(points.len() as u64);
+            points.push(*p);
+        }
+        offsets.push(connectivity.len() as u64);
+    }
+    let grid = Grid {
+        types: vec![CellType::Polygon; offsets.len()],
+        connectivity,
+        offsets,
+    };
+    write_grid(path, &points, grid, &[], cell_fields, false)
+}
+
+/// Cells in VTK XML form.
+struct Grid {
+    connectivity: Vec<u64>,
+    /// End offsets, one per cell, no leading 0.
+    offsets: Vec<u64>,
+    types: Vec<CellType>,
+}
+
+impl Grid {
+    fn uniform(connectivity: Vec<u64>, nodes: usize, kind: CellType) -> Self {
+        let cells = connectivity.len() / nodes;
+        Grid {
+            connectivity,
+            offsets: (1..=cells).map(|c| (c * nodes) as u64).collect(),
+            types: vec![kind; cells],
+        }
+    }
+
+    /// The cell owning connectivity entry `k`.
+    fn cell_of(&self, k: usize) -> usize {
+        self.offsets.partition_point(|&end| end as usize <= k)
+    }
+}
+
+fn write_grid(
+    path: &Path,
+    points: &[[f64; 2]],
+    grid: Grid,
+    point_fields: &[Field],
+    cell_fields: &[Field],
+    compress: bool,
+) -> Result<(), OutputError> {
+    let n_points = points.len();
+    if let Some(k) = grid.connectivity.iter().position(|&i| i >= n_points as u64) {
+        return Err(OutputError::PointIndex {
+            path: path.to_path_buf(),
+            cell: grid.cell_of(k),
+            index: grid.connectivity[k],
+            points: n_points,
+        });
+    }
+    let point = attributes(path, point_fields, n_points, "points")?;
+    let cell = attributes(path, cell_fields, grid.types.len(), "cells")?;
+
+    let coords: Vec<f64> = points.iter().flat_map(|p| [p[0], p[1], 0.0]).collect();
+    let piece = UnstructuredGridPiece {
+        points: coords.into(),
+        cells: Cells {
+            cell_verts: VertexNumbers::XML {
+                connectivity: grid.connectivity,
+                offsets: grid.offsets,
+            },
+            types: grid.types,
+        },
+        data: Attributes { point, cell },
+    };
+    let vtk = Vtk {
+        version: Version::new_xml(1, 0),
+        title: String::new(),
+        byte_order: ByteOrder::LittleEndian,
+        data: DataSet::inline(piece),
+        file_path: None,
+    };
+    let (compressor, level) = if compress {
+        (Compressor::ZLib, ZLIB_LEVEL)
+    } else {
+        (Compressor::None, 0)
+    };
+    let vtk_err = |e: &dyn std::fmt::Display| OutputError::Vtk {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    };
+    let file = vtk
+        .try_into_xml_format(compressor, level)
+        .map_err(|e| vtk_err(&e))?;
+    let mut bytes = Vec::new();
+    file.write(&mut bytes).map_err(|e| vtk_err(&e))?;
+    let text = String::from_utf8(bytes).map_err(|e| vtk_err(&e))?;
+    let text = signed_ids(&text).ok_or_else(|| OutputError::Vtk {
+        path: path.to_path_buf(),
+        message: "unexpected serialisation of the cell arrays".to_string(),
+    })?;
+    write_bytes_atomic(path, text.as_bytes())
+}
+
+/// Retypes the `connectivity` and `offsets` arrays from `UInt64` (all vtkio
+/// writes) to `Int64`, VTK's own id type.
+///
+/// The bytes are unchanged, since every value is below 2⁶³ (they come from
+/// `u32` indices and counts). meshio 5.3 fails on `UInt64` offsets of
+/// polygon cells (it mixes them with `int64` and gets `float64`), and VTK's
+/// writer itself uses `Int64`, so this is the most widely read form.
+fn signed_ids(text: &str) -> Option<String> {
+    let mut out = text.to_string();
+    for name in ["connectivity", "offsets"] {
+        let from = format!("<DataArray type=\"UInt64\" Name=\"{name}\"");
+        if out.matches(&from).count() != 1 {
+            return None;
+        }
+        let to = format!("<DataArray type=\"Int64\" Name=\"{name}\"");
+        out = out.replacen(&from, &to, 1);
+    }
+    Some(out)
+}
+
+/// Validates `fields` against `count` entries and converts them.
+fn attributes(
+    path: &Path,
+    fields: &[Field],
+    count: usize,
+    location: &'static str,
+) -> Result<Vec<Attribute>, OutputError> {
+    let mut out = Vec::with_capacity(fields.len());
+    for (k, f) in fields.iter().enumerate() {
+        if f.name.is_empty() {
+            return Err(OutputError::invalid(
+                path,
+                format!("{location} field {k} has an empty name"),
+            ));
+        }
+        if fields[..k].iter().any(|g| g.name == f.name) {
+            return Err(OutputError::invalid(
+                path,
+                format!("{location} field `{}` appears twice", f.name),
+            ));
+        }
+        if f.components == 0 {
+            return Err(OutputError::invalid(
+                path,
+                format!("{location} field `{}` has 0 components", f.name),
+            ));
+        }
+        let expected = f.components * count;
+        if f.data.len() != expected {
+            return Err(OutputError::FieldLength {
+                path: path.to_path_buf(),
+                name: f.name.to_string(),
+                components: f.components,
+                count,
+                location,
+                expected,
+                found: f.data.len(),
+            });
+        }
+        let components = u32::try_from(f.components).map_err(|_| {
+            OutputError::invalid(path, format!("field `{}` has too many components", f.name))
+        })?;
+        out.push(Attribute::DataArray(
+            DataArray::new(f.name, components).with_data(f.data.to_vec()),
+        ));
+    }
+    Ok(out)
+}
