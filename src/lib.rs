@@ -5,3 +5,17 @@
 
 pub mod config;
 pub use pfem_kernels as kernels;
+pub mod assembly;
+pub mod driver;
+pub mod error;
+pub mod mesh;
+pub mod program;
+pub mod rigid;
+pub mod solve;
+
+pub use error::Error;
+pub mod geometry;
+pub mod output;
+pub mod particles;
+pub mod partition;
+pub mod remesh;

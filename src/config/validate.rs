@@ -1,19 +1,36 @@
 //! Loading and validation of scenes.
+//!
+//! [`Scene::load`] reads, parses and validates; every failure is a
+//! [`SceneError`] naming the key path (`materials[0].cohesion`), the line it
+//! is on, and a fix. [`Scene::check`] lists every semantic problem;
+//! [`Scene::validate`] returns the first one in file order.
 
-use super::{Scene, SceneError};
+use super::error::{from_toml_error, KeyIndex};
+use super::{Body, Interface, Material, Mode, Model, RigidBody, Scene, SceneError, Shape};
+use crate::geometry::segments_intersect;
+use crate::particles::{has_interior_particles, is_fillable};
+use std::collections::HashMap;
 use std::path::Path;
+
+/// Largest number of particles a scene may ask for (estimated from areas and spacings).
+pub const MAX_PARTICLES: f64 = 1e8;
+
+/// How far (× body spacing) a rigid body may sink into a deformable body.
+const OVERLAP_TOL: f64 = 1e-6;
 
 impl Scene {
     /// Reads, parses and validates a scene file.
     ///
     /// # Errors
-    /// A [`SceneError`] naming the file, the key and the fix.
+    /// A [`SceneError`] naming the file, the key, its line and the fix.
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
-        let text = std::fs::read_to_string(path).map_err(|e| SceneError {
-            file: path.to_path_buf(),
-            key: String::new(),
-            message: format!("cannot read the file: {e}"),
-            fix: "check the path".into(),
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            SceneError::new(
+                path,
+                "",
+                format!("cannot read the file: {e}"),
+                "check the path",
+            )
         })?;
         Self::from_toml(&text, path)
     }
@@ -21,13 +38,657 @@ impl Scene {
     /// Parses and validates scene text; `path` is used in messages only.
     ///
     /// # Errors
-    /// A [`SceneError`] naming the file, the key and the fix.
+    /// A [`SceneError`] naming the file, the key, its line and the fix.
     pub fn from_toml(text: &str, path: &Path) -> Result<Scene, SceneError> {
-        toml::from_str(text).map_err(|e| SceneError {
-            file: path.to_path_buf(),
-            key: String::new(),
-            message: e.to_string(),
-            fix: "see the scene-file reference in README.md".into(),
-        })
+        let scene = Self::parse(text, path)?;
+        scene.validate(path, text)?;
+        Ok(scene)
     }
+
+    /// Parses scene text without the semantic checks of [`Scene::validate`].
+    ///
+    /// # Errors
+    /// A [`SceneError`] for TOML syntax errors, missing or unknown keys and
+    /// values of the wrong type, located at the offending key.
+    pub fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
+        toml::from_str(text).map_err(|e| from_toml_error(&e, text, path))
+    }
+
+    /// Checks the scene's values; `text` is the file it came from (for
+    /// locating keys; may be empty) and `path` its name in messages.
+    ///
+    /// # Errors
+    /// The first problem in file order (see [`Scene::check`]).
+    pub fn validate(&self, path: &Path, text: &str) -> Result<(), SceneError> {
+        match self.check(path, text).into_iter().next() {
+            Some(e) => Err(e),
+            None => Ok(()),
+        }
+    }
+
+    /// Every semantic problem of the scene, sorted by line.
+    pub fn check(&self, path: &Path, text: &str) -> Vec<SceneError> {
+        let mut c = Checker::new(path, text);
+        c.settings(self);
+        c.materials(self);
+        c.names(self);
+        if self.bodies.is_empty() {
+            c.fail(
+                "bodies",
+                "the scene has no deformable body",
+                "add a [[bodies]] table",
+            );
+        }
+        for (i, b) in self.bodies.iter().enumerate() {
+            c.body(self, i, b);
+        }
+        for (i, r) in self.rigid_bodies.iter().enumerate() {
+            c.rigid_body(self, i, r);
+        }
+        c.report(self);
+        let mut errors = c.errors;
+        errors.sort_by_key(|e| e.line.unwrap_or(usize::MAX));
+        errors
+    }
+}
+
+/// Collects located errors.
+struct Checker<'a> {
+    file: &'a Path,
+    text: &'a str,
+    index: KeyIndex,
+    errors: Vec<SceneError>,
+}
+
+/// A number for a message: 4 significant digits.
+fn num(x: f64) -> String {
+    if x == 0.0 || (1e-3..1e4).contains(&x.abs()) {
+        let digits = (3 - x.abs().log10().floor() as i32).clamp(0, 6) as usize;
+        let s = format!("{x:.digits$}");
+        let s = if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.')
+        } else {
+            &s
+        };
+        s.to_string()
+    } else {
+        format!("{x:.3e}")
+    }
+}
+
+/// `x` is finite and `> 0`.
+fn positive(x: f64) -> bool {
+    x.is_finite() && x > 0.0
+}
+
+/// `x` is finite and `≥ 0`.
+fn non_negative(x: f64) -> bool {
+    x.is_finite() && x >= 0.0
+}
+
+impl<'a> Checker<'a> {
+    fn new(file: &'a Path, text: &'a str) -> Self {
+        Self {
+            file,
+            text,
+            index: KeyIndex::new(text),
+            errors: Vec::new(),
+        }
+    }
+
+    /// Records an error at `key`.
+    fn fail(&mut self, key: impl Into<String>, message: impl Into<String>, fix: impl Into<String>) {
+        let key = key.into();
+        let mut e = SceneError::new(self.file, key.clone(), message, fix);
+        if let Some(span) = self.index.span_of(&key) {
+            e = e.at(self.text, span);
+        }
+        self.errors.push(e);
+    }
+
+    /// Records an error at `key` unless `ok`.
+    fn require(&mut self, ok: bool, key: &str, message: impl FnOnce() -> String, fix: &str) {
+        if !ok {
+            self.fail(key, message(), fix);
+        }
+    }
+
+    /// Global settings: gravity, time, mesh, solver, output.
+    fn settings(&mut self, s: &Scene) {
+        let g = s.gravity;
+        self.require(
+            g.iter().all(|x| x.is_finite()),
+            "gravity",
+            || format!("gravity must be finite, got {g:?}"),
+            "use finite numbers, e.g. gravity = [0.0, -9.81]",
+        );
+        let dt = s.time.dt;
+        self.require(
+            positive(dt),
+            "time.dt",
+            || format!("the time step Δt must be > 0, got {dt}"),
+            "use a time step dt > 0, e.g. dt = 0.01",
+        );
+        self.require(
+            s.time.steps >= 1,
+            "time.steps",
+            || "the number of steps must be ≥ 1, got 0".into(),
+            "use steps ≥ 1",
+        );
+        let a = s.mesh.alpha;
+        self.require(
+            a.is_finite() && a > 1.0 && a < 3.0,
+            "mesh.alpha",
+            || format!("the alpha-shape parameter α must be in (1, 3), got {a}"),
+            "use alpha between 1.2 and 1.4 (1.3 is the default)",
+        );
+        let j = s.mesh.jitter;
+        self.require(
+            non_negative(j) && j <= 1e-2,
+            "mesh.jitter",
+            || format!("the jitter must be in [0, 0.01] (× spacing), got {j}"),
+            "use a tiny jitter such as 1e-6 (the default)",
+        );
+        let tol = s.solver.tolerance;
+        self.require(
+            positive(tol) && tol <= 1e-2,
+            "solver.tolerance",
+            || format!("the solver tolerance must be in (0, 1e-2], got {tol}"),
+            "use a tolerance such as 1e-8 (the default)",
+        );
+        self.require(
+            s.solver.max_iter >= 1,
+            "solver.max_iter",
+            || "the iteration limit must be ≥ 1, got 0".into(),
+            "use max_iter ≥ 1, e.g. 200 (the default)",
+        );
+        self.require(
+            s.output.every >= 1,
+            "output.every",
+            || "output.every must be ≥ 1, got 0".into(),
+            "use every = 1 to write every step, or set vtk = false",
+        );
+    }
+
+    /// Material parameters.
+    fn materials(&mut self, s: &Scene) {
+        for (i, m) in s.materials.iter().enumerate() {
+            self.material(s.mode, &format!("materials[{i}]"), m);
+        }
+    }
+
+    fn material(&mut self, mode: Mode, at: &str, m: &Material) {
+        let (c, phi, rho) = (m.cohesion, m.friction_angle, m.density);
+        self.require(
+            non_negative(c),
+            &format!("{at}.cohesion"),
+            || format!("cohesion must be ≥ 0, got {c}"),
+            "use a cohesion ≥ 0 (in Pa)",
+        );
+        let phi_ok = non_negative(phi) && phi < 90.0;
+        self.require(
+            phi_ok,
+            &format!("{at}.friction_angle"),
+            || format!("the friction angle φ must satisfy 0 ≤ φ < 90 degrees, got {phi}"),
+            "use a friction angle in degrees, 0 ≤ φ < 90",
+        );
+        if phi_ok && m.model == Model::Tresca && phi != 0.0 {
+            self.fail(
+                format!("{at}.friction_angle"),
+                format!("the Tresca model has no friction, but friction_angle = {phi}"),
+                "remove friction_angle, or use model = \"mohr-coulomb\"",
+            );
+        }
+        if let Some(psi) = m.dilation_angle {
+            let ok = non_negative(psi) && psi <= phi;
+            self.require(
+                ok,
+                &format!("{at}.dilation_angle"),
+                || format!("the dilation angle ψ must satisfy 0 ≤ ψ ≤ φ = {phi}, got {psi}"),
+                "use a dilation angle between 0 and the friction angle, or omit it (ψ = φ)",
+            );
+        }
+        self.require(
+            non_negative(rho),
+            &format!("{at}.density"),
+            || format!("density must be ≥ 0, got {rho}"),
+            "use a density ≥ 0 (in kg/m³)",
+        );
+        if mode == Mode::Dynamic && rho == 0.0 {
+            self.fail(
+                format!("{at}.density"),
+                "a dynamic scene needs a density > 0 (got 0, the default)",
+                "set density > 0 (in kg/m³), or use mode = \"quasi-static\"",
+            );
+        }
+    }
+
+    /// Names are unique: materials among themselves, bodies and rigid bodies together.
+    fn names(&mut self, s: &Scene) {
+        let mut seen: HashMap<&str, String> = HashMap::new();
+        for (i, m) in s.materials.iter().enumerate() {
+            self.unique(&mut seen, &m.name, format!("materials[{i}]"));
+        }
+        let mut seen: HashMap<&str, String> = HashMap::new();
+        for (i, b) in s.bodies.iter().enumerate() {
+            self.unique(&mut seen, &b.name, format!("bodies[{i}]"));
+        }
+        for (i, r) in s.rigid_bodies.iter().enumerate() {
+            self.unique(&mut seen, &r.name, format!("rigid_bodies[{i}]"));
+        }
+    }
+
+    fn unique<'s>(&mut self, seen: &mut HashMap<&'s str, String>, name: &'s str, at: String) {
+        if let Some(first) = seen.get(name) {
+            let msg = format!("the name \"{name}\" is already used by {first}");
+            self.fail(
+                format!("{at}.name"),
+                msg,
+                "give each material and each body a unique name",
+            );
+        } else {
+            seen.insert(name, at);
+        }
+    }
+
+    /// A deformable body: material, spacing, shape, refinement, emptiness, size.
+    fn body(&mut self, s: &Scene, i: usize, b: &Body) {
+        let at = format!("bodies[{i}]");
+        if s.materials.iter().all(|m| m.name != b.material) {
+            let names: Vec<String> = s
+                .materials
+                .iter()
+                .map(|m| format!("\"{}\"", m.name))
+                .collect();
+            let fix = if names.is_empty() {
+                "add a [[materials]] table".to_string()
+            } else {
+                format!("use one of: {}", names.join(", "))
+            };
+            self.fail(
+                format!("{at}.material"),
+                format!("no material named \"{}\"", b.material),
+                fix,
+            );
+        }
+        let h = b.spacing;
+        self.require(
+            positive(h),
+            &format!("{at}.spacing"),
+            || format!("the particle spacing must be > 0 and finite, got {h}"),
+            "use a spacing > 0, a fraction of the body's size",
+        );
+        let v = b.velocity;
+        self.require(
+            v.iter().all(|x| x.is_finite()),
+            &format!("{at}.velocity"),
+            || format!("the velocity must be finite, got {v:?}"),
+            "use finite numbers",
+        );
+        let shape_ok = self.shape(&format!("{at}.shape"), &b.shape, true);
+        for (k, z) in b.refine.iter().enumerate() {
+            self.refinement(&format!("{at}.refine[{k}]"), b, z);
+        }
+        if shape_ok && is_fillable(b) {
+            self.body_size(&at, b);
+        }
+    }
+
+    fn refinement(&mut self, at: &str, b: &Body, z: &super::Refinement) {
+        let (s, g, r) = (z.spacing, z.grading, z.radius);
+        let ok = positive(s) && (!positive(b.spacing) || s < b.spacing);
+        self.require(
+            ok,
+            &format!("{at}.spacing"),
+            || {
+                format!(
+                    "a refinement spacing must be > 0 and < the body's spacing {}, got {s}",
+                    b.spacing
+                )
+            },
+            "use a spacing between 0 and the body's spacing",
+        );
+        self.require(
+            positive(g),
+            &format!("{at}.grading"),
+            || format!("the grading must be > 0, got {g}"),
+            "use a grading > 0, e.g. 0.5 (the default)",
+        );
+        self.require(
+            non_negative(r),
+            &format!("{at}.radius"),
+            || format!("the zone radius must be ≥ 0, got {r}"),
+            "use a radius ≥ 0",
+        );
+        let c = z.center;
+        self.require(
+            c.iter().all(|x| x.is_finite()),
+            &format!("{at}.center"),
+            || format!("the zone centre must be finite, got {c:?}"),
+            "use finite coordinates",
+        );
+    }
+
+    /// A fillable body must yield interior particles, and not too many.
+    fn body_size(&mut self, at: &str, b: &Body) {
+        let (lo, hi) = b.shape.bbox();
+        let (w, t) = (hi[0] - lo[0], hi[1] - lo[1]);
+        if !has_interior_particles(b) {
+            let msg = format!(
+                "body \"{}\" is empty: a spacing of {} leaves no particle inside its {} × {} shape",
+                b.name,
+                b.spacing,
+                num(w),
+                num(t)
+            );
+            self.fail(
+                format!("{at}.spacing"),
+                msg,
+                "use a spacing several times smaller than the body's width and height",
+            );
+            return;
+        }
+        let cell = |h: f64| h * h * 3f64.sqrt() / 2.0;
+        let area = b.shape.area();
+        let zones: f64 = b
+            .refine
+            .iter()
+            .map(|z| {
+                let reach = z.radius + (b.spacing - z.spacing) / z.grading;
+                area.min(std::f64::consts::PI * reach * reach) / cell(z.spacing)
+            })
+            .sum();
+        let n = area / cell(b.spacing) + zones;
+        if n > MAX_PARTICLES {
+            self.fail(
+                format!("{at}.spacing"),
+                format!(
+                    "body \"{}\" would need about {n:.1e} particles (limit {MAX_PARTICLES:.0e})",
+                    b.name
+                ),
+                "use a coarser spacing, refining only where needed with [[bodies.refine]]",
+            );
+        }
+    }
+
+    /// Checks a shape at `at` (e.g. `bodies[0].shape`); returns whether it is valid.
+    fn shape(&mut self, at: &str, shape: &Shape, deformable: bool) -> bool {
+        match shape_problem(shape, deformable) {
+            Some((suffix, msg, fix)) => {
+                self.fail(format!("{at}{suffix}"), msg, fix);
+                false
+            }
+            None => true,
+        }
+    }
+
+    /// A rigid body: shape, velocity, interface, contact with the soil.
+    fn rigid_body(&mut self, s: &Scene, i: usize, r: &RigidBody) {
+        let at = format!("rigid_bodies[{i}]");
+        let v = r.velocity;
+        self.require(
+            v.iter().all(|x| x.is_finite()),
+            &format!("{at}.velocity"),
+            || format!("the velocity must be finite, got {v:?}"),
+            "use finite numbers",
+        );
+        match r.interface {
+            Interface::Friction(mu) => self.require(
+                non_negative(mu),
+                &format!("{at}.interface.friction"),
+                || format!("the friction coefficient μ must be ≥ 0, got {mu}"),
+                "use a friction coefficient ≥ 0, e.g. { friction = 0.3 }",
+            ),
+            Interface::Adhesion(a) => self.require(
+                non_negative(a) && a <= 1.0,
+                &format!("{at}.interface.adhesion"),
+                || format!("the adhesion factor must be in [0, 1], got {a}"),
+                "use a fraction of the cohesion between 0 and 1, e.g. { adhesion = 0.5 }",
+            ),
+            Interface::Smooth | Interface::Rough => {}
+        }
+        if self.shape(&format!("{at}.shape"), &r.shape, false) {
+            self.contact(s, &at, r);
+        }
+    }
+
+    /// A rigid body must touch (within one spacing) some deformable body and
+    /// overlap none of them.
+    fn contact(&mut self, s: &Scene, at: &str, r: &RigidBody) {
+        let soils: Vec<&Body> = s
+            .bodies
+            .iter()
+            .filter(|b| shape_problem(&b.shape, true).is_none() && is_fillable(b))
+            .collect();
+        if soils.is_empty() {
+            return;
+        }
+        for b in &soils {
+            let depth = penetration(&r.shape, &b.shape, b.spacing);
+            if depth > OVERLAP_TOL * b.spacing {
+                let msg = format!(
+                    "rigid body \"{}\" overlaps body \"{}\": it reaches {} into the soil",
+                    r.name,
+                    b.name,
+                    num(depth)
+                );
+                let fix = "place the rigid body on or outside the soil surface \
+                           (it may touch the soil, not sink into it)";
+                self.fail(format!("{at}.shape"), msg, fix);
+                return;
+            }
+        }
+        let nearest = soils
+            .iter()
+            .map(|b| (r.shape.distance_to(&b.shape), *b))
+            .min_by(|x, y| (x.0 / x.1.spacing).total_cmp(&(y.0 / y.1.spacing)));
+        if let Some((d, b)) = nearest {
+            if d > b.spacing * (1.0 + 1e-9) {
+                let msg = format!(
+                    "rigid body \"{}\" touches no soil: it is {} from body \"{}\", \
+                     more than its particle spacing {}",
+                    r.name,
+                    num(d),
+                    b.name,
+                    b.spacing
+                );
+                self.fail(
+                    format!("{at}.shape"),
+                    msg,
+                    "move the rigid body onto the soil surface (within one particle spacing)",
+                );
+            }
+        }
+    }
+
+    /// `report.bearing_capacity` names a moving rigid body.
+    fn report(&mut self, s: &Scene) {
+        let Some(name) = &s.report.bearing_capacity else {
+            return;
+        };
+        let key = "report.bearing_capacity";
+        match s.rigid_bodies.iter().find(|r| &r.name == name) {
+            None => {
+                let names: Vec<String> = s
+                    .rigid_bodies
+                    .iter()
+                    .map(|r| format!("\"{}\"", r.name))
+                    .collect();
+                let fix = if names.is_empty() {
+                    "add a [[rigid_bodies]] footing, or remove [report]".to_string()
+                } else {
+                    format!("use one of: {}", names.join(", "))
+                };
+                self.fail(key, format!("no rigid body named \"{name}\""), fix);
+            }
+            Some(r) if r.velocity == [0.0, 0.0] => {
+                self.fail(
+                    key,
+                    format!("rigid body \"{name}\" does not move, so it has no bearing capacity"),
+                    "give it a nonzero velocity, e.g. velocity = [0.0, -1.0]",
+                );
+            }
+            Some(_) => {}
+        }
+    }
+}
+
+/// What is wrong with a shape: `(key suffix, message, fix)`, or `None`.
+fn shape_problem(shape: &Shape, deformable: bool) -> Option<(String, String, String)> {
+    let p = |suffix: &str, msg: String, fix: &str| Some((suffix.to_string(), msg, fix.to_string()));
+    match shape {
+        Shape::Rectangle { min, max } => {
+            if !min.iter().chain(max).all(|x| x.is_finite()) {
+                return p(
+                    ".rectangle",
+                    "the rectangle's corners must be finite".into(),
+                    "use finite coordinates",
+                );
+            }
+            if min[0] >= max[0] || min[1] >= max[1] {
+                let msg = format!(
+                    "the rectangle is degenerate: min {min:?} must be < max {max:?} in both x and y"
+                );
+                return p(
+                    ".rectangle.max",
+                    msg,
+                    "use min = [x0, y0] and max = [x1, y1] with x0 < x1 and y0 < y1",
+                );
+            }
+            None
+        }
+        Shape::Polygon { points } => {
+            polygon_problem(points).map(|(m, f)| (".polygon.points".to_string(), m, f.to_string()))
+        }
+        Shape::Circle { center, radius } => {
+            if deformable {
+                return p(
+                    ".circle",
+                    "a deformable body cannot be a circle".into(),
+                    "use a polygon approximating the circle",
+                );
+            }
+            if !positive(*radius) {
+                return p(
+                    ".circle.radius",
+                    format!("the circle's radius must be > 0, got {radius}"),
+                    "use a radius > 0",
+                );
+            }
+            if !center.iter().all(|x| x.is_finite()) {
+                return p(
+                    ".circle.center",
+                    "the circle's centre must be finite".into(),
+                    "use finite coordinates",
+                );
+            }
+            None
+        }
+    }
+}
+
+/// What is wrong with a polygon's points: `(message, fix)`, or `None`.
+fn polygon_problem(v: &[[f64; 2]]) -> Option<(String, &'static str)> {
+    let n = v.len();
+    if n < 3 {
+        return Some((
+            format!("a polygon needs at least 3 points, got {n}"),
+            "list the polygon's corners in order",
+        ));
+    }
+    if !v.iter().flatten().all(|x| x.is_finite()) {
+        return Some((
+            "the polygon's points must be finite".into(),
+            "use finite coordinates",
+        ));
+    }
+    if let Some(k) = (0..n).find(|&k| v[k] == v[(k + 1) % n]) {
+        return Some((
+            format!("points {k} and {} coincide", (k + 1) % n),
+            "remove the repeated point (do not close the polygon by repeating the first point)",
+        ));
+    }
+    if collinear(v) {
+        return Some((
+            "the polygon's points are collinear (zero area)".into(),
+            "list at least 3 non-collinear corners",
+        ));
+    }
+    if let Some((i, j)) = crossing_edges(v) {
+        return Some((
+            format!("the polygon is not simple: edges {i} and {j} cross or overlap"),
+            "order the points along the boundary so that no two edges cross",
+        ));
+    }
+    None
+}
+
+/// Whether all points lie on one line (to within `1e-12·size²` in twice the
+/// triangle area they span with the first point and the farthest one).
+fn collinear(v: &[[f64; 2]]) -> bool {
+    let d2 = |p: [f64; 2]| (p[0] - v[0][0]).powi(2) + (p[1] - v[0][1]).powi(2);
+    let far = v
+        .iter()
+        .copied()
+        .fold(v[0], |a, p| if d2(p) > d2(a) { p } else { a });
+    let size2 = d2(far);
+    let orient = |p: [f64; 2]| {
+        ((far[0] - v[0][0]) * (p[1] - v[0][1]) - (far[1] - v[0][1]) * (p[0] - v[0][0])).abs()
+    };
+    v.iter().all(|&p| orient(p) <= 1e-12 * size2)
+}
+
+/// The first pair of edges of a polygon that cross: non-adjacent edges that
+/// share a point, or adjacent edges that fold back onto each other.
+fn crossing_edges(v: &[[f64; 2]]) -> Option<(usize, usize)> {
+    let n = v.len();
+    let edge = |i: usize| (v[i], v[(i + 1) % n]);
+    for i in 0..n {
+        let (a, b) = edge(i);
+        let (_, c) = edge((i + 1) % n);
+        let (e1, e2) = ([b[0] - a[0], b[1] - a[1]], [c[0] - b[0], c[1] - b[1]]);
+        let cross = e1[0] * e2[1] - e1[1] * e2[0];
+        if cross == 0.0 && e1[0] * e2[0] + e1[1] * e2[1] < 0.0 {
+            return Some((i, (i + 1) % n));
+        }
+        for j in i + 2..n {
+            if i == 0 && j == n - 1 {
+                continue;
+            }
+            let (c, d) = edge(j);
+            if segments_intersect(a, b, c, d) {
+                return Some((i, j));
+            }
+        }
+    }
+    None
+}
+
+/// How deep `rigid` reaches into `soil` (0 when they only touch): the largest
+/// depth of points sampled every `h/4` along either boundary inside the other.
+fn penetration(rigid: &Shape, soil: &Shape, h: f64) -> f64 {
+    let samples = |s: &Shape| {
+        let segments =
+            ((std::f64::consts::TAU * s.size() / (h / 4.0)).ceil() as usize).clamp(64, 100_000);
+        let outline = s.outline(segments);
+        let mut pts = Vec::new();
+        let n = outline.len();
+        for k in 0..n {
+            let (a, b) = (outline[k], outline[(k + 1) % n]);
+            let len = (b[0] - a[0]).hypot(b[1] - a[1]);
+            let m = ((len / (h / 4.0)).ceil() as usize).clamp(1, 100_000);
+            pts.extend((0..m).map(|t| {
+                let t = t as f64 / m as f64;
+                [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])]
+            }));
+        }
+        pts
+    };
+    let into_soil = samples(rigid)
+        .into_iter()
+        .map(|p| -soil.project(p).distance);
+    let into_rigid = samples(soil)
+        .into_iter()
+        .map(|p| -rigid.project(p).distance);
+    into_soil.chain(into_rigid).fold(0.0, f64::max)
 }

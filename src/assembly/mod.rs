@@ -1,0 +1,266 @@
+//! Element assembly into keyed blocks of the conic program.
+//!
+//! Each part assembles the elements it owns into a [`PartAssembly`]: row
+//! groups (one per cone block of each stress point), their coefficients on
+//! keyed columns, and keyed objective terms. Nothing is numbered here; the
+//! gathered program (`program`) sorts the keys into the canonical order, so
+//! the assembled program is the same bytes whatever the number of parts.
+//!
+//! ## The velocity-form program
+//! Unknowns: nodal velocities `v` and, per stress point `k`, the auxiliary
+//! variables `u_k` of the material's dissipation form. For every stress point
+//!
+//! `s = G Ē_k v + H u_k ∈ K`,  objective `+ cᵀ u_k`,
+//!
+//! where `Ē_k = ∫ λ_k B dΩ` (T6: the three vertices carry a linear stress) or
+//! `Ē = ∫ B dΩ` (T3: one constant-stress point). In Clarabel's form
+//! `A x + s = b` the rows read `A = −[G Ē_k, H]`, `b = 0`.
+
+mod material;
+
+pub use material::*;
+
+use crate::config::ElementKind;
+use crate::mesh::{ElemKey, Element, NodeKey};
+use pfem_kernels::{linear_stress_operators, ConeKind, Tri3, Tri6, TRI6_HRZ_FRACTIONS};
+
+/// Key of a column (unknown) of the conic program.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum ColKey {
+    /// Velocity component `comp` of a node.
+    Vel(NodeKey, u8),
+    /// Auxiliary variable `aux` of stress point `point` of an element.
+    Aux(ElemKey, u8, u8),
+    /// Auxiliary variable `aux` of a contact (adhesive interfaces).
+    ContactAux(NodeKey, u32, u8),
+}
+
+/// Key of a group of rows (one cone block).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum RowKey {
+    /// Block `sub` of the dissipation form of stress point `point` of an element.
+    Stress(ElemKey, u8, u8),
+    /// Block `sub` of the contact of node with rigid body `body`.
+    Contact(NodeKey, u32, u8),
+}
+
+/// A group of consecutive rows forming one cone block.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RowGroup {
+    /// Key.
+    pub key: RowKey,
+    /// Cone of the block (its dimension is the number of rows).
+    pub cone: ConeKind,
+    /// Offset of the block's `b` entries in [`PartAssembly::b`].
+    pub b_start: u32,
+    /// Offset of the block's coefficients in [`PartAssembly::entries`].
+    pub e_start: u32,
+    /// Number of coefficients.
+    pub e_len: u32,
+}
+
+/// One coefficient of `A`: row within its group, column key, value.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Entry {
+    /// Row within the group.
+    pub row: u8,
+    /// Column.
+    pub col: ColKey,
+    /// Value.
+    pub value: f64,
+}
+
+/// Where an objective contribution comes from (for a deterministic sum order).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Source {
+    /// An element.
+    Element(ElemKey),
+    /// A contact.
+    Contact(NodeKey, u32),
+}
+
+/// A contribution to the objective: `q[col] += q`, `P[col,col] += p`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ColTerm {
+    /// Column.
+    pub col: ColKey,
+    /// Origin of the term.
+    pub source: Source,
+    /// Linear objective contribution.
+    pub q: f64,
+    /// Diagonal quadratic objective contribution.
+    pub p: f64,
+}
+
+/// The keyed contribution of one part (or of the contacts) to the program.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PartAssembly {
+    /// Row groups.
+    pub groups: Vec<RowGroup>,
+    /// Right-hand sides, indexed by the groups.
+    pub b: Vec<f64>,
+    /// Coefficients, indexed by the groups.
+    pub entries: Vec<Entry>,
+    /// Objective terms.
+    pub cols: Vec<ColTerm>,
+}
+
+impl PartAssembly {
+    /// Starts a new row group; coefficients pushed until the next call belong to it.
+    pub fn begin_group(&mut self, key: RowKey, cone: ConeKind, b: &[f64]) {
+        debug_assert_eq!(b.len(), cone.dim());
+        self.groups.push(RowGroup {
+            key,
+            cone,
+            b_start: self.b.len() as u32,
+            e_start: self.entries.len() as u32,
+            e_len: 0,
+        });
+        self.b.extend_from_slice(b);
+    }
+
+    /// Adds a coefficient to the current group (exact zeros are skipped).
+    pub fn push(&mut self, row: u8, col: ColKey, value: f64) {
+        if value != 0.0 {
+            self.entries.push(Entry { row, col, value });
+            if let Some(g) = self.groups.last_mut() {
+                g.e_len += 1;
+            }
+        }
+    }
+}
+
+/// Step parameters the element assembly needs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepParams {
+    /// Time step Δt.
+    pub dt: f64,
+    /// Gravity.
+    pub gravity: [f64; 2],
+    /// Whether inertia is included (dynamic mode).
+    pub inertia: bool,
+    /// Velocity element.
+    pub element: ElementKind,
+}
+
+/// Assembles the elements of one part.
+///
+/// `materials[body]` gives each body's dissipation form and density.
+pub fn assemble_elements(
+    elements: &[Element],
+    materials: &[MaterialForm],
+    params: &StepParams,
+) -> PartAssembly {
+    let mut out = PartAssembly::default();
+    let mut ops = [0.0; 3 * 3 * 12];
+    for e in elements {
+        let form = &materials[e.body as usize];
+        let (nodes, points, area) = match params.element {
+            ElementKind::T6 => {
+                let area = linear_stress_operators::<Tri6>(&e.vertices, &mut ops);
+                (6, 3, area)
+            }
+            ElementKind::T3 => {
+                let mut vtx = [0.0; 3 * 3 * 6];
+                let area = linear_stress_operators::<Tri3>(&e.vertices, &mut vtx);
+                // One constant-stress point: Ē = Σ_k ∫ λ_k B = ∫ B.
+                for i in 0..18 {
+                    ops[i] = vtx[i] + vtx[18 + i] + vtx[36 + i];
+                }
+                (3, 1, area)
+            }
+        };
+        debug_assert!(area > 0.0, "element {:?} is not counter-clockwise", e.key);
+        let cols = 2 * nodes;
+        for k in 0..points {
+            let ebar = &ops[k * 3 * cols..(k + 1) * 3 * cols];
+            assemble_point(&mut out, e, k as u8, ebar, cols, &form.dissipation);
+        }
+        lumped_terms(&mut out, e, nodes, area, form.density, params);
+    }
+    out
+}
+
+/// Rows `−[G Ē, H]` of one stress point, one group per cone block.
+fn assemble_point(
+    out: &mut PartAssembly,
+    e: &Element,
+    point: u8,
+    ebar: &[f64],
+    cols: usize,
+    form: &pfem_kernels::DissipationForm,
+) {
+    let nsym = 3;
+    let mut row0 = 0;
+    for (sub, cone) in form.cones.iter().enumerate() {
+        let zeros = [0.0; 8];
+        out.begin_group(
+            RowKey::Stress(e.key, point, sub as u8),
+            *cone,
+            &zeros[..cone.dim()],
+        );
+        for r in 0..cone.dim() {
+            let gr = &form.g[(row0 + r) * nsym..(row0 + r + 1) * nsym];
+            for c in 0..cols {
+                let mut v = 0.0;
+                for i in 0..nsym {
+                    v += gr[i] * ebar[i * cols + c];
+                }
+                out.push(r as u8, ColKey::Vel(e.nodes[c / 2], (c % 2) as u8), -v);
+            }
+            for a in 0..form.n_aux {
+                out.push(
+                    r as u8,
+                    ColKey::Aux(e.key, point, a as u8),
+                    -form.h[(row0 + r) * form.n_aux + a],
+                );
+            }
+        }
+        row0 += cone.dim();
+    }
+    for a in 0..form.n_aux {
+        out.cols.push(ColTerm {
+            col: ColKey::Aux(e.key, point, a as u8),
+            source: Source::Element(e.key),
+            q: form.objective[a],
+            p: 0.0,
+        });
+    }
+}
+
+/// Lumped mass and gravity: `q_v −= m g` and, with inertia,
+/// `P += m/Δt`, `q_v −= m vₙ/Δt`.
+fn lumped_terms(
+    out: &mut PartAssembly,
+    e: &Element,
+    nodes: usize,
+    area: f64,
+    density: f64,
+    params: &StepParams,
+) {
+    let mass = density * area;
+    if mass == 0.0 {
+        return;
+    }
+    for a in 0..nodes {
+        let frac = if nodes == 6 {
+            TRI6_HRZ_FRACTIONS[a]
+        } else {
+            1.0 / 3.0
+        };
+        let m = mass * frac;
+        for c in 0..2 {
+            let (mut q, mut p) = (-m * params.gravity[c], 0.0);
+            if params.inertia {
+                p = m / params.dt;
+                q -= p * e.vel[a][c];
+            }
+            out.cols.push(ColTerm {
+                col: ColKey::Vel(e.nodes[a], c as u8),
+                source: Source::Element(e.key),
+                q,
+                p,
+            });
+        }
+    }
+}

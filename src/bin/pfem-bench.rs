@@ -1,0 +1,187 @@
+//! `pfem-bench`: scene benchmarks through the driver, printing a table and
+//! writing a CSV and a chart.
+//!
+//! `pfem-bench footing [--out DIR]`: error of the Tresca footing's N_c
+//! against 2 + π versus wall time, for T3 and T6 elements on uniform and
+//! graded clouds at several resolutions.
+
+use clap::Parser;
+use pfem::config::{ElementKind, Refinement, Scene};
+use pfem::driver::{run, RunOptions};
+use pfem::output::{line_chart, Series2};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+#[derive(Parser)]
+#[command(
+    name = "pfem-bench",
+    about = "pfem scene benchmarks: accuracy against wall time"
+)]
+struct Cli {
+    /// Benchmark: `footing`.
+    which: String,
+    /// Output directory for the CSV and the chart.
+    #[arg(long, default_value = "out/bench")]
+    out: PathBuf,
+    /// Base scene.
+    #[arg(long, default_value = "configs/footing_tresca.toml")]
+    scene: PathBuf,
+    /// Include the largest resolutions (slow).
+    #[arg(long)]
+    full: bool,
+}
+
+struct Case {
+    element: ElementKind,
+    graded: bool,
+    spacing: f64,
+    fine: f64,
+}
+
+fn main() -> std::process::ExitCode {
+    let cli = Cli::parse();
+    if cli.which != "footing" {
+        eprintln!(
+            "error: unknown benchmark '{}'; available: footing",
+            cli.which
+        );
+        return std::process::ExitCode::from(2);
+    }
+    match footing(&cli) {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::ExitCode::from(e.exit_code() as u8)
+        }
+    }
+}
+
+fn footing(cli: &Cli) -> Result<(), pfem::Error> {
+    let base = Scene::load(&cli.scene)?;
+    let exact = 2.0 + std::f64::consts::PI;
+    let mut cases = Vec::new();
+    for element in [ElementKind::T3, ElementKind::T6] {
+        let uniform: &[f64] = if cli.full {
+            &[0.2, 0.1, 0.05, 0.035]
+        } else {
+            &[0.2, 0.1, 0.05]
+        };
+        for &h in uniform {
+            cases.push(Case {
+                element,
+                graded: false,
+                spacing: h,
+                fine: h,
+            });
+        }
+        let graded: &[(f64, f64)] = if cli.full {
+            &[(0.5, 0.08), (0.25, 0.04), (0.25, 0.02), (0.25, 0.01)]
+        } else {
+            &[(0.5, 0.08), (0.25, 0.04), (0.25, 0.02)]
+        };
+        for &(h, f) in graded {
+            cases.push(Case {
+                element,
+                graded: true,
+                spacing: h,
+                fine: f,
+            });
+        }
+    }
+    std::fs::create_dir_all(&cli.out).map_err(|e| pfem::Error::Io {
+        path: cli.out.clone(),
+        source: e,
+    })?;
+    let mut table = String::from(
+        "| element | cloud | h | h_fine | particles | elements | unknowns | N_c | error % | wall s |\n|---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    let mut csv =
+        String::from("element,cloud,h,h_fine,particles,elements,unknowns,nc,error,wall_s,status\n");
+    let mut series: Vec<Series2> = Vec::new();
+    for c in &cases {
+        let mut s = base.clone();
+        s.mesh.element = c.element;
+        s.output.vtk = false;
+        s.bodies[0].spacing = c.spacing;
+        if c.graded {
+            for z in &mut s.bodies[0].refine {
+                z.spacing = c.fine;
+            }
+        } else {
+            s.bodies[0].refine = Vec::<Refinement>::new();
+        }
+        let dir = cli.out.join("runs");
+        let opts = RunOptions {
+            out: dir,
+            parts: 1,
+            progress: false,
+        };
+        let t = std::time::Instant::now();
+        let result = run(&s, Path::new(&cli.scene), &opts);
+        let wall = t.elapsed().as_secs_f64();
+        let el = format!("{:?}", c.element);
+        let cloud = if c.graded { "graded" } else { "uniform" };
+        match result {
+            Ok(sum) => {
+                let nc = sum["bearing_capacity_factor"].as_f64().unwrap_or(f64::NAN);
+                let err = (nc - exact) / exact;
+                let _ = writeln!(
+                    table,
+                    "| {el} | {cloud} | {} | {} | {} | {} | {} | {nc:.4} | {:+.2} | {wall:.2} |",
+                    c.spacing,
+                    c.fine,
+                    sum["particles"],
+                    sum["elements"],
+                    sum["unknowns"],
+                    100.0 * err
+                );
+                let _ = writeln!(
+                    csv,
+                    "{el},{cloud},{},{},{},{},{},{nc},{err},{wall},solved",
+                    c.spacing, c.fine, sum["particles"], sum["elements"], sum["unknowns"]
+                );
+                let name = format!("{el} {cloud}");
+                match series.iter_mut().find(|s| s.name == name) {
+                    Some(s) => s.points.push((wall, 100.0 * err.abs())),
+                    None => series.push(Series2 {
+                        name,
+                        points: vec![(wall, 100.0 * err.abs())],
+                    }),
+                }
+            }
+            Err(e) => {
+                let msg = e.to_string().replace(['\n', ','], " ");
+                let _ = writeln!(
+                    table,
+                    "| {el} | {cloud} | {} | {} | – | – | – | locked | – | {wall:.2} |",
+                    c.spacing, c.fine
+                );
+                let _ = writeln!(
+                    csv,
+                    "{el},{cloud},{},{},,,,,,{wall},{msg}",
+                    c.spacing, c.fine
+                );
+            }
+        }
+        eprint!(".");
+    }
+    eprintln!();
+    println!("{table}");
+    let csv_path = cli.out.join("footing_tresca.csv");
+    std::fs::write(&csv_path, csv).map_err(|e| pfem::Error::Io {
+        path: csv_path.clone(),
+        source: e,
+    })?;
+    let png = cli.out.join("footing_tresca.png");
+    line_chart(
+        &png,
+        "Tresca strip footing: |N_c error| against wall time",
+        "wall time per run [s]",
+        "|N_c − (2+π)| / (2+π) [%]",
+        &series,
+        true,
+        true,
+    )?;
+    println!("wrote {} and {}", csv_path.display(), png.display());
+    Ok(())
+}

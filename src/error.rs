@@ -1,0 +1,52 @@
+//! Top-level error: the layers' errors with the context a user needs.
+
+use crate::config::SceneError;
+use crate::solve::SolveError;
+use std::path::PathBuf;
+
+/// Anything that ends a run.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// The scene file is invalid (exit code 2).
+    #[error("{0}")]
+    Scene(#[from] SceneError),
+    /// The solver failed at a step.
+    #[error("step {step} (t = {time}): {source}")]
+    Solve {
+        /// Step number (1-based).
+        step: usize,
+        /// Time at the start of the step.
+        time: f64,
+        /// Cause.
+        source: SolveError,
+    },
+    /// Writing output failed.
+    #[error("output: {0}")]
+    Output(#[from] crate::output::OutputError),
+    /// An I/O error on a path.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// Path.
+        path: PathBuf,
+        /// Cause.
+        source: std::io::Error,
+    },
+    /// The mesh of a step is unusable.
+    #[error("step {step}: {message}")]
+    Mesh {
+        /// Step number.
+        step: usize,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+impl Error {
+    /// Process exit code: 2 for bad input, 1 for everything else.
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            Error::Scene(_) => 2,
+            _ => 1,
+        }
+    }
+}

@@ -1,0 +1,612 @@
+//! Planar geometry of a [`Shape`]: signed distance, closest point, outward
+//! normal, containment, area and outlines.
+//!
+//! Used by particle generation (boundary particles, interior depth) and by
+//! contact detection against rigid bodies. Polygons are handled through their
+//! counter-clockwise vertex list ([`Shape::vertices`]); a rectangle is the
+//! polygon of its four corners. All functions are total: degenerate input
+//! (an empty polygon, a zero-length edge) gives a finite or infinite answer,
+//! never a panic.
+//!
+//! Tolerances are relative to [`Shape::size`], the diagonal of the bounding box.
+
+use crate::config::{Point, Shape};
+
+/// Relative tolerance (× [`Shape::size`]) below which a point counts as lying
+/// on the boundary, or as coinciding with a vertex.
+pub const BOUNDARY_TOL: f64 = 1e-12;
+
+/// The projection of a point onto the boundary of a shape.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Projection {
+    /// Signed distance from the point to the boundary: `> 0` outside, `< 0`
+    /// inside, `0` on the boundary.
+    pub distance: f64,
+    /// Closest point of the boundary.
+    pub closest: [f64; 2],
+    /// Outward unit normal of the boundary at `closest`. At a polygon vertex:
+    /// the normalised direction from the vertex to the point when the point is
+    /// outside and farther than `1e-12·size`, else the normalised bisector of
+    /// the two adjacent edge normals.
+    pub normal: [f64; 2],
+    /// Whether `closest` is a polygon vertex.
+    pub at_vertex: bool,
+}
+
+impl Shape {
+    /// Corners in counter-clockwise order, starting from the first given point
+    /// (a rectangle starts at `min`). Clockwise polygons are reversed, keeping
+    /// their first point first. Empty for a circle.
+    pub fn vertices(&self) -> Vec<[f64; 2]> {
+        match self {
+            Shape::Rectangle { min, max } => vec![
+                [min[0], min[1]],
+                [max[0], min[1]],
+                [max[0], max[1]],
+                [min[0], max[1]],
+            ],
+            Shape::Polygon { points } => {
+                if signed_area(points) < 0.0 && !points.is_empty() {
+                    let mut v = Vec::with_capacity(points.len());
+                    v.push(points[0]);
+                    v.extend(points[1..].iter().rev());
+                    v
+                } else {
+                    points.clone()
+                }
+            }
+            Shape::Circle { .. } => Vec::new(),
+        }
+    }
+
+    /// Axis-aligned bounding box `(min, max)`; `([0,0],[0,0])` for an empty polygon.
+    pub fn bbox(&self) -> ([f64; 2], [f64; 2]) {
+        match self {
+            Shape::Circle { center, radius } => {
+                let r = radius.abs();
+                (
+                    [center[0] - r, center[1] - r],
+                    [center[0] + r, center[1] + r],
+                )
+            }
+            _ => points_bbox(&self.vertices()),
+        }
+    }
+
+    /// Characteristic size: the length of the bounding-box diagonal.
+    pub fn size(&self) -> f64 {
+        let (lo, hi) = self.bbox();
+        norm(sub(hi, lo))
+    }
+
+    /// Area (absolute value of the shoelace sum for polygons, `π r²` for a circle).
+    pub fn area(&self) -> f64 {
+        match self {
+            Shape::Circle { radius, .. } => std::f64::consts::PI * radius * radius,
+            Shape::Rectangle { min, max } => ((max[0] - min[0]) * (max[1] - min[1])).abs(),
+            Shape::Polygon { points } => signed_area(points).abs(),
+        }
+    }
+
+    /// The shape moved by `d`.
+    pub fn translated(&self, d: [f64; 2]) -> Shape {
+        match self {
+            Shape::Rectangle { min, max } => Shape::Rectangle {
+                min: add(*min, d),
+                max: add(*max, d),
+            },
+            Shape::Polygon { points } => Shape::Polygon {
+                points: points.iter().map(|p| add(*p, d)).collect(),
+            },
+            Shape::Circle { center, radius } => Shape::Circle {
+                center: add(*center, d),
+                radius: *radius,
+            },
+        }
+    }
+
+    /// Counter-clockwise boundary polyline (not closed: the last point is not
+    /// repeated). Polygons give [`Shape::vertices`]; a circle gives
+    /// `max(segments, 3)` points starting at angle 0.
+    pub fn outline(&self, segments: usize) -> Vec<[f64; 2]> {
+        match self {
+            Shape::Circle { center, radius } => {
+                let n = segments.max(3);
+                (0..n)
+                    .map(|k| {
+                        let t = std::f64::consts::TAU * k as f64 / n as f64;
+                        [center[0] + radius * t.cos(), center[1] + radius * t.sin()]
+                    })
+                    .collect()
+            }
+            _ => self.vertices(),
+        }
+    }
+
+    /// Whether `p` is inside or on the boundary (within `1e-12·size`).
+    pub fn contains(&self, p: [f64; 2]) -> bool {
+        match self {
+            Shape::Circle { center, radius } => {
+                norm(sub(p, *center)) <= radius * (1.0 + BOUNDARY_TOL)
+            }
+            _ => {
+                let v = self.vertices();
+                crossing_inside(&v, p)
+                    || polygon_closest(&v, p).is_some_and(|c| c.dist <= BOUNDARY_TOL * self.size())
+            }
+        }
+    }
+
+    /// Signed distance, closest boundary point and outward normal (see [`Projection`]).
+    ///
+    /// A point at the centre of a circle gets the normal `[0, 1]`. An empty
+    /// polygon gives an infinite distance.
+    pub fn project(&self, p: [f64; 2]) -> Projection {
+        match self {
+            Shape::Circle { center, radius } => project_circle(*center, *radius, p),
+            _ => project_polygon(&self.vertices(), self.size(), p),
+        }
+    }
+
+    /// Distance between two shapes: 0 when they touch or overlap, else the
+    /// smallest distance between their boundaries.
+    pub fn distance_to(&self, other: &Shape) -> f64 {
+        match (self, other) {
+            (
+                Shape::Circle {
+                    center: c1,
+                    radius: r1,
+                },
+                Shape::Circle {
+                    center: c2,
+                    radius: r2,
+                },
+            ) => (norm(sub(*c1, *c2)) - r1 - r2).max(0.0),
+            (Shape::Circle { center, radius }, poly) | (poly, Shape::Circle { center, radius }) => {
+                (poly.project(*center).distance - radius).max(0.0)
+            }
+            _ => polygons_distance(self, other),
+        }
+    }
+}
+
+/// Signed area of a polygon by the shoelace formula (positive when counter-clockwise).
+pub fn signed_area(points: &[Point]) -> f64 {
+    let n = points.len();
+    let mut s = 0.0;
+    for i in 0..n {
+        let a = points[i];
+        let b = points[(i + 1) % n];
+        s += a[0] * b[1] - b[0] * a[1];
+    }
+    0.5 * s
+}
+
+/// Whether the closed segments `a–b` and `c–d` share a point (touching counts).
+pub fn segments_intersect(a: Point, b: Point, c: Point, d: Point) -> bool {
+    let o1 = orient(a, b, c);
+    let o2 = orient(a, b, d);
+    let o3 = orient(c, d, a);
+    let o4 = orient(c, d, b);
+    if o1 * o2 < 0.0 && o3 * o4 < 0.0 {
+        return true;
+    }
+    (o1 == 0.0 && on_segment(a, b, c))
+        || (o2 == 0.0 && on_segment(a, b, d))
+        || (o3 == 0.0 && on_segment(c, d, a))
+        || (o4 == 0.0 && on_segment(c, d, b))
+}
+
+/// Closest point of segment `a–b` to `p`: `(parameter t ∈ [0, 1], point, distance)`.
+/// A zero-length segment gives `t = 0`.
+pub fn segment_closest(a: Point, b: Point, p: Point) -> (f64, Point, f64) {
+    let e = sub(b, a);
+    let len2 = dot(e, e);
+    let t = if len2 > 0.0 {
+        (dot(sub(p, a), e) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let q = [a[0] + t * e[0], a[1] + t * e[1]];
+    (t, q, norm(sub(p, q)))
+}
+
+/// Closest boundary feature of a polygon to a point.
+struct Closest {
+    /// Edge index (edge `i` joins vertex `i` to vertex `i + 1`).
+    edge: usize,
+    /// Parameter along the edge.
+    t: f64,
+    /// Closest point.
+    point: Point,
+    /// Unsigned distance.
+    dist: f64,
+}
+
+/// The closest point on the boundary of the polygon `v`; `None` when empty.
+fn polygon_closest(v: &[Point], p: Point) -> Option<Closest> {
+    let n = v.len();
+    let mut best: Option<Closest> = None;
+    for i in 0..n {
+        let (t, q, d) = segment_closest(v[i], v[(i + 1) % n], p);
+        if best.as_ref().is_none_or(|b| d < b.dist) {
+            best = Some(Closest {
+                edge: i,
+                t,
+                point: q,
+                dist: d,
+            });
+        }
+    }
+    best
+}
+
+/// Even–odd crossing test (half-open in y, so each crossing counts once).
+fn crossing_inside(v: &[Point], p: Point) -> bool {
+    let n = v.len();
+    let mut inside = false;
+    for i in 0..n {
+        let a = v[i];
+        let b = v[(i + 1) % n];
+        if (a[1] > p[1]) != (b[1] > p[1]) {
+            let x = a[0] + (p[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1]);
+            if p[0] < x {
+                inside = !inside;
+            }
+        }
+    }
+    inside
+}
+
+/// Projection onto a counter-clockwise polygon of characteristic size `size`.
+fn project_polygon(v: &[Point], size: f64, p: Point) -> Projection {
+    let Some(c) = polygon_closest(v, p) else {
+        return Projection {
+            distance: f64::INFINITY,
+            closest: p,
+            normal: [0.0, 1.0],
+            at_vertex: false,
+        };
+    };
+    let n = v.len();
+    let inside = crossing_inside(v, p);
+    let distance = if inside { -c.dist } else { c.dist };
+    let edge_len2 = dot(
+        sub(v[(c.edge + 1) % n], v[c.edge]),
+        sub(v[(c.edge + 1) % n], v[c.edge]),
+    );
+    let vertex = if c.t <= 0.0 || edge_len2 == 0.0 {
+        Some(c.edge)
+    } else if c.t >= 1.0 {
+        Some((c.edge + 1) % n)
+    } else {
+        None
+    };
+    let normal = match vertex {
+        None => edge_normal(v, c.edge),
+        Some(k) if !inside && c.dist > BOUNDARY_TOL * size => div(sub(p, v[k]), c.dist),
+        Some(k) => vertex_bisector(v, k),
+    };
+    Projection {
+        distance,
+        closest: vertex.map_or(c.point, |k| v[k]),
+        normal,
+        at_vertex: vertex.is_some(),
+    }
+}
+
+/// Outward unit normal of edge `i` of a counter-clockwise polygon (`[0, 1]` if degenerate).
+fn edge_normal(v: &[Point], i: usize) -> Point {
+    let n = v.len();
+    let e = sub(v[(i + 1) % n], v[i]);
+    let l = norm(e);
+    if l > 0.0 {
+        [e[1] / l, -e[0] / l]
+    } else {
+        [0.0, 1.0]
+    }
+}
+
+/// Normalised bisector of the normals of the two edges meeting at vertex `k`.
+fn vertex_bisector(v: &[Point], k: usize) -> Point {
+    let n = v.len();
+    let before = edge_normal(v, (k + n - 1) % n);
+    let after = edge_normal(v, k);
+    let s = add(before, after);
+    let l = norm(s);
+    if l > 1e-12 {
+        div(s, l)
+    } else {
+        before
+    }
+}
+
+/// Projection onto a circle.
+fn project_circle(center: Point, radius: f64, p: Point) -> Projection {
+    let d = sub(p, center);
+    let r = norm(d);
+    let normal = if r > 0.0 { div(d, r) } else { [0.0, 1.0] };
+    Projection {
+        distance: r - radius,
+        closest: add(center, scale(normal, radius)),
+        normal,
+        at_vertex: false,
+    }
+}
+
+/// Distance between two polygonal shapes (0 when touching or overlapping).
+fn polygons_distance(a: &Shape, b: &Shape) -> f64 {
+    let va = a.vertices();
+    let vb = b.vertices();
+    if va.is_empty() || vb.is_empty() {
+        return f64::INFINITY;
+    }
+    let (na, nb) = (va.len(), vb.len());
+    for i in 0..na {
+        for j in 0..nb {
+            if segments_intersect(va[i], va[(i + 1) % na], vb[j], vb[(j + 1) % nb]) {
+                return 0.0;
+            }
+        }
+    }
+    if crossing_inside(&vb, va[0]) || crossing_inside(&va, vb[0]) {
+        return 0.0;
+    }
+    let ab = va.iter().map(|&p| b.project(p).distance);
+    let ba = vb.iter().map(|&p| a.project(p).distance);
+    ab.chain(ba).fold(f64::INFINITY, f64::min).max(0.0)
+}
+
+/// Bounding box of a point list (`([0,0],[0,0])` when empty).
+fn points_bbox(v: &[Point]) -> ([f64; 2], [f64; 2]) {
+    let Some(first) = v.first() else {
+        return ([0.0; 2], [0.0; 2]);
+    };
+    v.iter().fold((*first, *first), |(lo, hi), p| {
+        (
+            [lo[0].min(p[0]), lo[1].min(p[1])],
+            [hi[0].max(p[0]), hi[1].max(p[1])],
+        )
+    })
+}
+
+/// Twice the signed area of triangle `a, b, c` (> 0 when counter-clockwise).
+fn orient(a: Point, b: Point, c: Point) -> f64 {
+    (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+}
+
+/// Whether `p`, collinear with `a–b`, lies within the segment's bounding box.
+fn on_segment(a: Point, b: Point, p: Point) -> bool {
+    p[0] >= a[0].min(b[0])
+        && p[0] <= a[0].max(b[0])
+        && p[1] >= a[1].min(b[1])
+        && p[1] <= a[1].max(b[1])
+}
+
+fn add(a: Point, b: Point) -> Point {
+    [a[0] + b[0], a[1] + b[1]]
+}
+
+fn sub(a: Point, b: Point) -> Point {
+    [a[0] - b[0], a[1] - b[1]]
+}
+
+fn scale(a: Point, s: f64) -> Point {
+    [a[0] * s, a[1] * s]
+}
+
+fn div(a: Point, s: f64) -> Point {
+    [a[0] / s, a[1] / s]
+}
+
+fn dot(a: Point, b: Point) -> f64 {
+    a[0] * b[0] + a[1] * b[1]
+}
+
+fn norm(a: Point) -> f64 {
+    a[0].hypot(a[1])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rect() -> Shape {
+        Shape::Rectangle {
+            min: [-3.0, -3.0],
+            max: [3.0, 0.0],
+        }
+    }
+
+    /// An L-shaped polygon given clockwise.
+    fn l_shape_cw() -> Shape {
+        Shape::Polygon {
+            points: vec![
+                [0.0, 0.0],
+                [0.0, 2.0],
+                [1.0, 2.0],
+                [1.0, 1.0],
+                [2.0, 1.0],
+                [2.0, 0.0],
+            ],
+        }
+    }
+
+    #[test]
+    fn rectangle_vertices_are_ccw_from_min() {
+        assert_eq!(
+            rect().vertices(),
+            vec![[-3.0, -3.0], [3.0, -3.0], [3.0, 0.0], [-3.0, 0.0]]
+        );
+        assert_eq!(rect().area(), 18.0);
+        assert_eq!(rect().bbox(), ([-3.0, -3.0], [3.0, 0.0]));
+    }
+
+    #[test]
+    fn clockwise_polygon_is_reversed_keeping_first_point() {
+        let v = l_shape_cw().vertices();
+        assert_eq!(v[0], [0.0, 0.0]);
+        assert_eq!(v[1], [2.0, 0.0]);
+        assert_eq!(v[5], [0.0, 2.0]);
+        assert!(signed_area(&v) > 0.0);
+        assert_eq!(l_shape_cw().area(), 3.0);
+    }
+
+    #[test]
+    fn project_inside_rectangle_onto_nearest_edge() {
+        let pr = rect().project([1.0, -0.25]);
+        assert_eq!(pr.distance, -0.25);
+        assert_eq!(pr.closest, [1.0, 0.0]);
+        assert_eq!(pr.normal, [0.0, 1.0]);
+        assert!(!pr.at_vertex);
+    }
+
+    #[test]
+    fn project_outside_rectangle_onto_edge() {
+        let pr = rect().project([4.0, -1.0]);
+        assert_eq!(pr.distance, 1.0);
+        assert_eq!(pr.closest, [3.0, -1.0]);
+        assert_eq!(pr.normal, [1.0, 0.0]);
+        assert!(!pr.at_vertex);
+    }
+
+    #[test]
+    fn project_outside_corner_gives_direction_to_point() {
+        let pr = rect().project([6.0, 4.0]);
+        assert_eq!(pr.distance, 5.0);
+        assert_eq!(pr.closest, [3.0, 0.0]);
+        assert_eq!(pr.normal, [0.6, 0.8]);
+        assert!(pr.at_vertex);
+    }
+
+    #[test]
+    fn project_at_corner_gives_bisector() {
+        let pr = rect().project([3.0, 0.0]);
+        assert_eq!(pr.distance, 0.0);
+        assert_eq!(pr.closest, [3.0, 0.0]);
+        let s = std::f64::consts::FRAC_1_SQRT_2;
+        assert!((pr.normal[0] - s).abs() < 1e-15 && (pr.normal[1] - s).abs() < 1e-15);
+        assert!(pr.at_vertex);
+    }
+
+    #[test]
+    fn project_near_reflex_vertex_of_l_shape() {
+        let l = l_shape_cw();
+        // Inside, nearest to the reflex corner (1, 1).
+        let pr = l.project([0.75, 0.75]);
+        assert!((pr.distance + 0.125f64.sqrt()).abs() < 1e-15);
+        assert_eq!(pr.closest, [1.0, 1.0]);
+        assert!(pr.at_vertex);
+        // Outside, in the notch: the nearest point is on an edge.
+        let pr = l.project([1.5, 1.5]);
+        assert_eq!(pr.distance, 0.5);
+        assert_eq!(pr.closest, [1.5, 1.0]);
+        assert_eq!(pr.normal, [0.0, 1.0]);
+        assert!(!pr.at_vertex);
+        // Outside a convex corner: the normal points from the vertex to p.
+        let pr = l.project([2.5, 1.5]);
+        assert_eq!(pr.distance, 0.5f64.hypot(0.5));
+        assert_eq!(pr.closest, [2.0, 1.0]);
+        let s = std::f64::consts::FRAC_1_SQRT_2;
+        assert!((pr.normal[0] - s).abs() < 1e-15 && (pr.normal[1] - s).abs() < 1e-15);
+        assert!(pr.at_vertex);
+        assert!(l.contains([0.5, 1.5]) && !l.contains([1.5, 1.5]));
+    }
+
+    #[test]
+    fn circle_projection_and_containment() {
+        let c = Shape::Circle {
+            center: [1.0, 2.0],
+            radius: 2.0,
+        };
+        let pr = c.project([4.0, 6.0]);
+        assert_eq!(pr.distance, 3.0);
+        assert_eq!(pr.normal, [0.6, 0.8]);
+        assert_eq!(pr.closest, [1.0 + 1.2, 2.0 + 1.6]);
+        assert!(!pr.at_vertex);
+        let pr = c.project([1.0, 2.0]);
+        assert_eq!(pr.distance, -2.0);
+        assert_eq!(pr.normal, [0.0, 1.0]);
+        assert!(c.contains([1.0, 4.0]) && !c.contains([1.0, 4.001]));
+        assert!(c.vertices().is_empty());
+        assert_eq!(c.bbox(), ([-1.0, 0.0], [3.0, 4.0]));
+        assert_eq!(c.area(), 4.0 * std::f64::consts::PI);
+        let o = c.outline(4);
+        assert_eq!(o.len(), 4);
+        assert_eq!(o[0], [3.0, 2.0]);
+        assert!((o[1][0] - 1.0).abs() < 1e-15 && o[1][1] == 4.0);
+    }
+
+    #[test]
+    fn contains_boundary_and_translated() {
+        let r = rect();
+        assert!(r.contains([0.0, 0.0]));
+        assert!(r.contains([-3.0, -3.0]));
+        assert!(!r.contains([0.0, 1e-6]));
+        let t = r.translated([1.0, 2.0]);
+        assert_eq!(
+            t,
+            Shape::Rectangle {
+                min: [-2.0, -1.0],
+                max: [4.0, 2.0]
+            }
+        );
+    }
+
+    #[test]
+    fn distances_between_shapes() {
+        let footing = Shape::Rectangle {
+            min: [-0.5, 0.0],
+            max: [0.5, 0.1],
+        };
+        assert_eq!(rect().distance_to(&footing), 0.0);
+        assert_eq!(rect().distance_to(&footing.translated([0.0, 0.5])), 0.5);
+        let c = Shape::Circle {
+            center: [0.0, 2.0],
+            radius: 1.0,
+        };
+        assert_eq!(rect().distance_to(&c), 1.0);
+        assert_eq!(c.distance_to(&rect()), 1.0);
+    }
+
+    #[test]
+    fn degenerate_input_does_not_panic() {
+        let empty = Shape::Polygon { points: vec![] };
+        assert_eq!(empty.project([0.0, 0.0]).distance, f64::INFINITY);
+        assert!(!empty.contains([0.0, 0.0]));
+        assert_eq!(empty.area(), 0.0);
+        let dup = Shape::Polygon {
+            points: vec![[0.0, 0.0], [0.0, 0.0], [1.0, 0.0]],
+        };
+        let pr = dup.project([0.0, 1.0]);
+        assert!(pr.distance.is_finite());
+    }
+
+    #[test]
+    fn segment_intersection_cases() {
+        assert!(segments_intersect(
+            [0.0, 0.0],
+            [1.0, 1.0],
+            [0.0, 1.0],
+            [1.0, 0.0]
+        ));
+        assert!(segments_intersect(
+            [0.0, 0.0],
+            [1.0, 0.0],
+            [1.0, 0.0],
+            [2.0, 0.0]
+        ));
+        assert!(!segments_intersect(
+            [0.0, 0.0],
+            [1.0, 0.0],
+            [1.5, 0.0],
+            [2.0, 0.0]
+        ));
+        assert!(!segments_intersect(
+            [0.0, 0.0],
+            [1.0, 0.0],
+            [0.0, 1.0],
+            [1.0, 1.0]
+        ));
+    }
+}

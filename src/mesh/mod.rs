@@ -1,0 +1,99 @@
+//! The finite-element mesh of one step: connectivity keyed by particle ids.
+//!
+//! Vertex nodes are particles, keyed `(id, id)`; midside nodes (T6) are made
+//! anew at every remesh, one per edge, keyed by the sorted pair of their
+//! vertex ids, at the edge midpoint and with the mean velocity of the edge's
+//! ends. Nothing is numbered until the gathered program sorts the keys.
+
+use crate::config::ElementKind;
+
+/// Key of a mesh node: `(id, id)` for a vertex (particle), `(a, b)` with
+/// `a < b` for the midside node of edge `ab`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct NodeKey(pub u64, pub u64);
+
+impl NodeKey {
+    /// The node of particle `id`.
+    pub fn vertex(id: u64) -> Self {
+        NodeKey(id, id)
+    }
+    /// The midside node of the edge between particles `a` and `b`.
+    pub fn midside(a: u64, b: u64) -> Self {
+        if a < b {
+            NodeKey(a, b)
+        } else {
+            NodeKey(b, a)
+        }
+    }
+    /// Whether this is a vertex (particle) node.
+    pub fn is_vertex(&self) -> bool {
+        self.0 == self.1
+    }
+}
+
+/// Key of an element: its vertex ids in the mesh's canonical rotation
+/// (counter-clockwise, lowest id first).
+pub type ElemKey = [u64; 3];
+
+/// Read access to particle state by id, as a part sees it.
+pub trait ParticleLookup: Sync {
+    /// Position of particle `id`.
+    fn pos(&self, id: u64) -> [f64; 2];
+    /// Velocity of particle `id` at the start of the step.
+    fn vel(&self, id: u64) -> [f64; 2];
+    /// Body index of particle `id`.
+    fn body(&self, id: u64) -> u32;
+}
+
+/// One element of the step's mesh, with its nodes' geometry and velocities.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Element {
+    /// Vertex ids (counter-clockwise, lowest first).
+    pub key: ElemKey,
+    /// Node keys: 3 vertices, then (T6) midside nodes of edges (0,1), (1,2), (2,0).
+    pub nodes: Vec<NodeKey>,
+    /// Vertex coordinates, `3 × 2` row-major.
+    pub vertices: [f64; 6],
+    /// Node velocities at the start of the step (`nodes.len()` entries).
+    pub vel: Vec<[f64; 2]>,
+    /// Body index (material lookup).
+    pub body: u32,
+}
+
+/// Builds the elements of a list of triangles (id triples, counter-clockwise).
+pub fn elements(
+    triangles: &[[u64; 3]],
+    kind: ElementKind,
+    particles: &dyn ParticleLookup,
+) -> Vec<Element> {
+    triangles
+        .iter()
+        .map(|t| element(t, kind, particles))
+        .collect()
+}
+
+/// Builds one element.
+pub fn element(t: &[u64; 3], kind: ElementKind, particles: &dyn ParticleLookup) -> Element {
+    let p: Vec<[f64; 2]> = t.iter().map(|&i| particles.pos(i)).collect();
+    let v: Vec<[f64; 2]> = t.iter().map(|&i| particles.vel(i)).collect();
+    let mut nodes: Vec<NodeKey> = t.iter().map(|&i| NodeKey::vertex(i)).collect();
+    let mut vel = v.clone();
+    if kind == ElementKind::T6 {
+        for (a, b) in [(0, 1), (1, 2), (2, 0)] {
+            nodes.push(NodeKey::midside(t[a], t[b]));
+            vel.push(mid(v[a], v[b]));
+        }
+    }
+    Element {
+        key: *t,
+        nodes,
+        vertices: [p[0][0], p[0][1], p[1][0], p[1][1], p[2][0], p[2][1]],
+        vel,
+        body: particles.body(t[0]),
+    }
+}
+
+/// Midpoint of two points (or mean of two velocities).
+pub fn mid(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+    [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])]
+}

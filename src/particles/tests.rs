@@ -1,0 +1,177 @@
+//! Tests of the initial fill.
+
+use super::*;
+use crate::config::Scene;
+use std::path::Path;
+
+/// The small footing scene of `tests/scenes/footing_small.toml`.
+const FOOTING: &str = include_str!("../../tests/scenes/footing_small.toml");
+
+fn scene(text: &str) -> Scene {
+    match Scene::from_toml(text, Path::new("test.toml")) {
+        Ok(s) => s,
+        Err(e) => panic!("{e}"),
+    }
+}
+
+/// The footing scene with a refinement zone under the footing.
+fn graded() -> Scene {
+    let text = FOOTING.replace(
+        "spacing = 0.25\n",
+        "spacing = 0.25\nrefine = [{ center = [0.0, 0.0], radius = 0.25, spacing = 0.05, grading = 0.5 }]\n",
+    );
+    scene(&text)
+}
+
+/// Distance from each particle to its nearest neighbour (brute force).
+fn nearest(pos: &[[f64; 2]]) -> Vec<f64> {
+    pos.iter()
+        .enumerate()
+        .map(|(i, p)| {
+            pos.iter()
+                .enumerate()
+                .filter(|(j, _)| *j != i)
+                .map(|(_, q)| (p[0] - q[0]).hypot(p[1] - q[1]))
+                .fold(f64::INFINITY, f64::min)
+        })
+        .collect()
+}
+
+#[test]
+fn footing_count_is_reproducible() {
+    let s = scene(FOOTING);
+    let a = fill_bodies(&s);
+    let b = fill_bodies(&s);
+    assert_eq!(a, b);
+    // 72 boundary particles (perimeter 18 / 0.25) + 306 lattice particles.
+    assert_eq!(a.len(), 378);
+    assert!(a.id.iter().enumerate().all(|(k, id)| id.0 == k as u64));
+    assert!(a.body.iter().all(|&b| b == 0));
+    assert!(a.vel.iter().all(|v| *v == [0.0, 0.0]));
+}
+
+#[test]
+fn particles_lie_inside_the_body() {
+    for s in [scene(FOOTING), graded()] {
+        let p = fill_bodies(&s);
+        let shape = &s.bodies[0].shape;
+        for x in &p.pos {
+            assert!(shape.project(*x).distance <= 1e-12, "{x:?} outside");
+        }
+    }
+}
+
+#[test]
+fn feature_points_and_vertices_are_exact() {
+    for s in [scene(FOOTING), graded()] {
+        let p = fill_bodies(&s);
+        let want = [
+            [-0.5, 0.0],
+            [0.5, 0.0],
+            [-3.0, -3.0],
+            [3.0, -3.0],
+            [3.0, 0.0],
+            [-3.0, 0.0],
+        ];
+        for w in want {
+            assert_eq!(p.pos.iter().filter(|x| **x == w).count(), 1, "{w:?}");
+        }
+    }
+}
+
+#[test]
+fn minimum_distance_and_no_duplicates() {
+    for (s, hmin) in [(scene(FOOTING), 0.25), (graded(), 0.05)] {
+        let p = fill_bodies(&s);
+        let nn = nearest(&p.pos);
+        let min = nn.iter().copied().fold(f64::INFINITY, f64::min);
+        assert!(min >= 0.4 * hmin, "min distance {min} < 0.4·{hmin}");
+    }
+}
+
+#[test]
+fn graded_body_is_finer_near_the_zone() {
+    let s = graded();
+    let p = fill_bodies(&s);
+    let nn = nearest(&p.pos);
+    let mean = |f: &dyn Fn([f64; 2]) -> bool| {
+        let v: Vec<f64> = p
+            .pos
+            .iter()
+            .zip(&nn)
+            .filter(|(x, _)| f(**x))
+            .map(|(_, d)| *d)
+            .collect();
+        v.iter().sum::<f64>() / v.len() as f64
+    };
+    let near = mean(&|x| x[0].hypot(x[1]) < 0.25);
+    let far = mean(&|x| x[0].abs() > 2.0);
+    assert!(near <= 0.05 && near >= 0.02, "near {near}");
+    assert!(far >= 0.2 && far <= 0.25, "far {far}");
+    // Nearest neighbours never exceed the local spacing (no holes).
+    let body = &s.bodies[0];
+    for (x, d) in p.pos.iter().zip(&nn) {
+        assert!(*d <= local_spacing(body, *x) * 1.01, "hole at {x:?}: {d}");
+    }
+    assert!(p.len() > fill_bodies(&scene(FOOTING)).len());
+}
+
+#[test]
+fn jitter_is_tiny_deterministic_and_keeps_boundary_on_edges() {
+    let s = scene(FOOTING);
+    let p = fill_bodies(&s);
+    let mut exact = s.clone();
+    exact.mesh.jitter = 0.0;
+    let q = fill_bodies(&exact);
+    assert_eq!(p.len(), q.len());
+    let mut moved = 0;
+    for (a, b) in p.pos.iter().zip(&q.pos) {
+        let d = (a[0] - b[0]).hypot(a[1] - b[1]);
+        assert!(d <= 1e-6 * 0.25 + 1e-15, "moved by {d}");
+        moved += usize::from(d > 0.0);
+    }
+    assert!(moved > 300, "only {moved} particles jittered");
+    // Boundary particles stay on the boundary.
+    for x in &p.pos[..72] {
+        let d = s.bodies[0].shape.project(*x).distance;
+        assert!(d.abs() < 1e-14, "{x:?} at {d}");
+    }
+}
+
+#[test]
+fn polygon_body_fills_inside() {
+    let text = FOOTING.replace(
+        "shape = { rectangle = { min = [-3.0, -3.0], max = [3.0, 0.0] } }",
+        "shape = { polygon = { points = [[-3.0, 0.0], [-3.0, -3.0], [3.0, -3.0], [3.0, 0.0], [1.0, 0.0], [0.5, 0.0], [-0.5, 0.0]] } }",
+    );
+    let s = scene(&text);
+    let p = fill_bodies(&s);
+    let shape = &s.bodies[0].shape;
+    assert!(p.pos.iter().all(|x| shape.project(*x).distance <= 1e-12));
+    let nn = nearest(&p.pos);
+    assert!(nn.iter().all(|d| *d >= 0.4 * 0.25 - 1e-12));
+    // A clockwise polygon with the same corners gives the same cloud up to order.
+    assert!(p.len() >= 370);
+}
+
+#[test]
+fn empty_body_has_no_interior() {
+    let mut s = scene(FOOTING);
+    assert!(has_interior_particles(&s.bodies[0]));
+    s.bodies[0].spacing = 10.0;
+    assert!(!has_interior_particles(&s.bodies[0]));
+    s.bodies[0].spacing = -1.0;
+    assert!(!is_fillable(&s.bodies[0]));
+    assert!(fill_bodies(&s).is_empty());
+}
+
+#[test]
+fn levels_follow_the_spacing() {
+    assert_eq!(level_for(0.25, 0.25), 0);
+    assert_eq!(level_for(0.25, 0.3), 0);
+    assert_eq!(level_for(0.25, 0.125), 1);
+    assert_eq!(level_for(0.25, 0.124), 2);
+    assert_eq!(level_for(0.25, 0.05), 3);
+    assert_eq!(level_for(0.25, 0.0), MAX_LEVEL);
+    assert_eq!(splitmix64(0), 0xE220_A839_7B1D_CDAF);
+}

@@ -1,0 +1,247 @@
+//! Rigid bodies: shapes, prescribed motion, contact candidates and contact rows.
+//!
+//! Contact is node-to-surface: every soil boundary node (vertices and, for
+//! T6, the midside nodes of boundary edges) near a rigid body becomes a
+//! candidate with its current gap `g` and the body's outward normal `n`.
+//! The kinematic condition `nᵀ(v − V) + g/Δt ≥ 0` lets gaps close within a
+//! step but never lets soil pass into the body. Where the closest point of
+//! the body is one of its corners the body has no normal; the soil's own
+//! boundary normal (reversed) is used instead, so a footing's corner node
+//! behaves like the nodes under the footing.
+
+use crate::assembly::{ColKey, ColTerm, PartAssembly, RowKey, Source};
+use crate::config::{Interface, RigidBody, Shape};
+use crate::mesh::NodeKey;
+use pfem_kernels::{contact_force, contact_rows, ContactCone, ContactRows, D2};
+
+/// A rigid body during a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rigid {
+    /// Name (from the scene).
+    pub name: String,
+    /// Current shape.
+    pub shape: Shape,
+    /// Prescribed velocity.
+    pub velocity: [f64; 2],
+    /// Interface with the soil.
+    pub interface: Interface,
+    /// Accumulated displacement.
+    pub displacement: [f64; 2],
+}
+
+impl Rigid {
+    /// A rigid body at its initial position.
+    pub fn new(b: &RigidBody) -> Self {
+        Rigid {
+            name: b.name.clone(),
+            shape: b.shape.clone(),
+            velocity: b.velocity,
+            interface: b.interface,
+            displacement: [0.0, 0.0],
+        }
+    }
+
+    /// Moves the body by `Δt·V`.
+    pub fn advance(&mut self, dt: f64) {
+        let d = [dt * self.velocity[0], dt * self.velocity[1]];
+        self.shape = self.shape.translated(d);
+        self.displacement[0] += d[0];
+        self.displacement[1] += d[1];
+    }
+
+    /// Width of the body across its direction of motion (for `F/(c·B)`).
+    pub fn width_across_motion(&self) -> f64 {
+        let (lo, hi) = self.shape.bbox();
+        let v = self.velocity;
+        let s = v[0].hypot(v[1]);
+        if s == 0.0 {
+            return hi[0] - lo[0];
+        }
+        // Extent of the shape projected on the direction normal to V.
+        let t = [-v[1] / s, v[0] / s];
+        let pts = match &self.shape {
+            Shape::Circle { radius, .. } => return 2.0 * radius,
+            _ => self.shape.vertices(),
+        };
+        let proj: Vec<f64> = pts.iter().map(|p| p[0] * t[0] + p[1] * t[1]).collect();
+        proj.iter().cloned().fold(f64::MIN, f64::max)
+            - proj.iter().cloned().fold(f64::MAX, f64::min)
+    }
+}
+
+/// A soil boundary node as contact detection sees it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BoundaryNode {
+    /// Node key.
+    pub key: NodeKey,
+    /// Position.
+    pub pos: [f64; 2],
+    /// Outward unit normal of the soil boundary at the node.
+    pub normal: [f64; 2],
+    /// Local particle spacing.
+    pub h: f64,
+    /// Boundary length attributed to the node (consistent with the element).
+    pub length: f64,
+    /// Cohesion of the soil at the node.
+    pub cohesion: f64,
+}
+
+/// A contact candidate: a boundary node near a rigid body.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Contact {
+    /// Soil node.
+    pub node: NodeKey,
+    /// Rigid body index.
+    pub body: u32,
+    /// Normal gap (≥ 0 apart; negative = overlap).
+    pub gap: f64,
+    /// Body's outward unit normal (pointing into the soil).
+    pub normal: [f64; 2],
+    /// Boundary length attributed to the node.
+    pub length: f64,
+    /// Cohesion of the soil at the node.
+    pub cohesion: f64,
+}
+
+impl Contact {
+    /// Unit tangent `(−n_y, n_x)`.
+    pub fn tangent(&self) -> [f64; 2] {
+        [-self.normal[1], self.normal[0]]
+    }
+}
+
+/// Finds contact candidates: boundary nodes within `0.25·h + 2|V|Δt` of a body.
+///
+/// The result is sorted by (node, body), independent of the input order.
+pub fn detect(nodes: &[BoundaryNode], bodies: &[Rigid], dt: f64) -> Vec<Contact> {
+    let mut out = Vec::new();
+    for (bi, b) in bodies.iter().enumerate() {
+        let reach = 2.0 * dt * b.velocity[0].hypot(b.velocity[1]);
+        let (lo, hi) = b.shape.bbox();
+        for n in nodes {
+            let tol = 0.25 * n.h + reach;
+            if n.pos[0] < lo[0] - tol
+                || n.pos[0] > hi[0] + tol
+                || n.pos[1] < lo[1] - tol
+                || n.pos[1] > hi[1] + tol
+            {
+                continue;
+            }
+            let pr = b.shape.project(n.pos);
+            if pr.distance > tol {
+                continue;
+            }
+            let normal = if pr.at_vertex && pr.distance.abs() < 0.05 * n.h {
+                [-n.normal[0], -n.normal[1]]
+            } else {
+                pr.normal
+            };
+            out.push(Contact {
+                node: n.key,
+                body: bi as u32,
+                gap: pr.distance,
+                normal,
+                length: n.length,
+                cohesion: n.cohesion,
+            });
+        }
+    }
+    out.sort_by(|a, b| (a.node, a.body).cmp(&(b.node, b.body)));
+    out
+}
+
+/// The contact law of an interface at one contact.
+fn contact_cone(interface: Interface, c: &Contact) -> ContactCone {
+    match interface {
+        Interface::Smooth => ContactCone::Frictionless,
+        Interface::Rough => ContactCone::Rough,
+        Interface::Friction(mu) => ContactCone::Coulomb { mu },
+        Interface::Adhesion(a) => ContactCone::Adhesive {
+            limit: a * c.cohesion * c.length,
+        },
+    }
+}
+
+/// The kernel rows of a contact on the soil velocity (`h' = h − G V`).
+fn rows_of(c: &Contact, b: &Rigid, dt: f64) -> ContactRows {
+    let t = c.tangent();
+    let mut rows = contact_rows::<D2>(contact_cone(b.interface, c), &c.normal, &t, c.gap / dt);
+    for r in 0..rows.rows {
+        rows.h[r] -= rows.g[r][0] * b.velocity[0] + rows.g[r][1] * b.velocity[1];
+    }
+    rows
+}
+
+/// Contact rows on the soil velocity, from the kernels' contact cones
+/// ([`pfem_kernels::ContactCone`]): `s = G (v − V) + H u + g/Δt ∈ K`, entering
+/// Clarabel as `A = −[G, H]`, `b = h − G V`. The multipliers are the
+/// contact forces on the soil.
+pub fn assemble_contacts(contacts: &[Contact], bodies: &[Rigid], dt: f64) -> PartAssembly {
+    let mut out = PartAssembly::default();
+    for c in contacts {
+        let rows = rows_of(c, &bodies[c.body as usize], dt);
+        let aux = ColKey::ContactAux(c.node, c.body, 0);
+        let mut r0 = 0;
+        for (sub, cone) in rows.cones().iter().enumerate() {
+            let d = cone.dim();
+            out.begin_group(
+                RowKey::Contact(c.node, c.body, sub as u8),
+                *cone,
+                &rows.h[r0..r0 + d],
+            );
+            for r in 0..d {
+                let g = rows.g[r0 + r];
+                out.push(r as u8, ColKey::Vel(c.node, 0), -g[0]);
+                out.push(r as u8, ColKey::Vel(c.node, 1), -g[1]);
+                if rows.n_aux > 0 {
+                    out.push(r as u8, aux, -rows.h_aux[r0 + r]);
+                }
+            }
+            r0 += d;
+        }
+        if rows.n_aux > 0 {
+            out.cols.push(ColTerm {
+                col: aux,
+                source: Source::Contact(c.node, c.body),
+                q: rows.objective,
+                p: 0.0,
+            });
+        }
+        // The node's velocity columns exist even if a coefficient vanishes.
+        for comp in 0..2 {
+            out.cols.push(ColTerm {
+                col: ColKey::Vel(c.node, comp),
+                source: Source::Contact(c.node, c.body),
+                q: 0.0,
+                p: 0.0,
+            });
+        }
+    }
+    out
+}
+
+/// Force of the soil on each rigid body from the contact multipliers
+/// (`z_of(key)` returns the multipliers of a row group of the solved program).
+pub fn body_forces(
+    contacts: &[Contact],
+    bodies: &[Rigid],
+    dt: f64,
+    z_of: &dyn Fn(RowKey) -> Option<Vec<f64>>,
+) -> Vec<[f64; 2]> {
+    let mut f = vec![[0.0; 2]; bodies.len()];
+    for c in contacts {
+        let rows = rows_of(c, &bodies[c.body as usize], dt);
+        let mut z = Vec::with_capacity(rows.rows);
+        for sub in 0..rows.n_cones {
+            z.extend(z_of(RowKey::Contact(c.node, c.body, sub as u8)).unwrap_or_default());
+        }
+        z.resize(rows.rows, 0.0);
+        let mut p = [0.0; 2];
+        contact_force::<D2>(&rows, &z, &mut p);
+        // The body feels the opposite of the force on the soil.
+        let fb = &mut f[c.body as usize];
+        fb[0] -= p[0];
+        fb[1] -= p[1];
+    }
+    f
+}

@@ -1,0 +1,108 @@
+//! Validation: Prandtl (1920) and Prandtl–Reissner bearing capacity of a
+//! smooth strip footing on weightless soil (../shared/REFERENCES.md).
+//!
+//! - Tresca: `N_c = 2 + π = 5.1416`, tolerance 1.0 % (configs/footing_tresca.toml);
+//! - Mohr–Coulomb φ = 30°: `N_c = (N_q − 1) cot φ = 30.14`, tolerance 2 %
+//!   (configs/footing_mc30.toml);
+//! - the error shrinks as the particles near the footing corners are refined.
+
+use pfem::config::Scene;
+use pfem::driver::{run, RunOptions};
+use std::path::{Path, PathBuf};
+
+fn out_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("pfem-test-{}-{}", name, std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn nc(scene: &Scene, name: &str) -> (f64, serde_json::Value, PathBuf) {
+    let out = out_dir(name);
+    let opts = RunOptions {
+        out: out.clone(),
+        parts: 2,
+        progress: false,
+    };
+    let s = run(scene, Path::new(name), &opts).expect("footing run succeeds");
+    (
+        s["bearing_capacity_factor"]
+            .as_f64()
+            .expect("bearing_capacity_factor in summary"),
+        s,
+        out,
+    )
+}
+
+fn nc_mc(phi_deg: f64) -> f64 {
+    let phi = phi_deg.to_radians();
+    let nq = (std::f64::consts::PI * phi.tan()).exp()
+        * (std::f64::consts::FRAC_PI_4 + phi / 2.0).tan().powi(2);
+    (nq - 1.0) / phi.tan()
+}
+
+#[test]
+fn reference_factors_match_the_table() {
+    // REFERENCES.md table: φ = 30° → N_c = 30.140.
+    assert!((nc_mc(30.0) - 30.140).abs() < 5e-4);
+    assert!((nc_mc(20.0) - 14.835).abs() < 5e-4);
+}
+
+#[test]
+fn prandtl_tresca_within_one_percent_and_vtk_reads_back() {
+    let path = Path::new("configs/footing_tresca.toml");
+    let scene = Scene::load(path).unwrap();
+    let (n, summary, out) = nc(&scene, "tresca");
+    let exact = 2.0 + std::f64::consts::PI;
+    let err = (n - exact) / exact;
+    println!(
+        "Tresca N_c = {n:.5} (exact {exact:.5}, error {:+.3} %)",
+        100.0 * err
+    );
+    assert!(err.abs() < 0.01, "N_c = {n}, error {:.3} %", 100.0 * err);
+
+    // The VTK file loads in an independent reader with the expected counts.
+    let vtu = out.join("particles_00001.vtu");
+    assert!(vtu.exists());
+    let ok = std::process::Command::new("python3")
+        .arg("scripts/read_vtk.py")
+        .arg(&vtu)
+        .args(["--points", &summary["particles"].to_string()])
+        .args(["--cells", &summary["elements"].to_string()])
+        .args(["--field", "velocity"])
+        .status()
+        .expect("python3 runs");
+    assert!(ok.success(), "independent VTK reader disagrees");
+}
+
+#[test]
+fn prandtl_tresca_error_shrinks_with_refinement() {
+    let scene = Scene::load(Path::new("configs/footing_tresca.toml")).unwrap();
+    let exact = 2.0 + std::f64::consts::PI;
+    let mut errs = Vec::new();
+    for (h, hf) in [(0.5, 0.08), (0.25, 0.02)] {
+        let mut s = scene.clone();
+        s.output.vtk = false;
+        s.bodies[0].spacing = h;
+        for z in &mut s.bodies[0].refine {
+            z.spacing = hf;
+        }
+        let (n, _, _) = nc(&s, &format!("conv{hf}"));
+        errs.push(((n - exact) / exact).abs());
+    }
+    println!("errors {errs:?}");
+    assert!(errs[1] < errs[0], "error does not shrink: {errs:?}");
+}
+
+#[test]
+fn prandtl_reissner_mc30_within_two_percent() {
+    let mut scene = Scene::load(Path::new("configs/footing_mc30.toml")).unwrap();
+    scene.output.vtk = false;
+    let (n, _, _) = nc(&scene, "mc30");
+    let exact = nc_mc(30.0);
+    let err = (n - exact) / exact;
+    println!(
+        "MC φ=30° N_c = {n:.4} (exact {exact:.4}, error {:+.3} %)",
+        100.0 * err
+    );
+    assert!(err.abs() < 0.02, "N_c = {n}, error {:.3} %", 100.0 * err);
+}
