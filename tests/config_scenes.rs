@@ -258,3 +258,48 @@ fn a_scene_without_bodies_is_rejected() {
         .check(Path::new("nobody.toml"), &text);
     assert!(all.iter().any(|e| e.key == "bodies"));
 }
+
+/// splitmix64, for deterministic mutations.
+fn mix(x: u64) -> u64 {
+    let mut z = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+#[test]
+fn mutated_scenes_never_panic() {
+    let base: Vec<char> = footing().chars().collect();
+    let junk = [
+        '=', '[', ']', '{', '"', '\n', '\r', '-', '0', '9', '.', 'é', ' ', '#', ',',
+    ];
+    for k in 0..2000u64 {
+        let mut t = base.clone();
+        for m in 0..(1 + k % 3) {
+            let h = mix(k * 7 + m);
+            let at = (h % t.len() as u64) as usize;
+            match (h >> 32) % 3 {
+                0 => {
+                    t.remove(at);
+                }
+                1 => t[at] = junk[((h >> 40) % junk.len() as u64) as usize],
+                _ => t.insert(at, junk[((h >> 48) % junk.len() as u64) as usize]),
+            }
+        }
+        let text: String = t.into_iter().collect();
+        if let Err(e) = Scene::from_toml(&text, Path::new("mutant.toml")) {
+            let shown = e.to_string();
+            assert!(
+                shown.contains("mutant.toml") && shown.contains("fix: "),
+                "{shown}"
+            );
+        }
+    }
+    let crlf = footing()
+        .replace('\n', "\r\n")
+        .replace("cohesion = 1.0", "cohesion = x");
+    let e = Scene::from_toml(&crlf, Path::new("crlf.toml"))
+        .err()
+        .expect("bad value");
+    assert!(e.to_string().contains("| cohesion = x\n"), "{e}");
+}

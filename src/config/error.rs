@@ -61,7 +61,8 @@ impl SceneError {
         let line_start = text[..start].rfind('\n').map_or(0, |i| i + 1);
         let line_end = text[start..].find('\n').map_or(text.len(), |i| start + i);
         let line_text = text[line_start..line_end].trim_end_matches('\r');
-        let end = span.end.clamp(start, line_start + line_text.len());
+        let line_stop = (line_start + line_text.len()).max(start);
+        let end = span.end.clamp(start, line_stop);
         self.line = Some(text[..start].matches('\n').count() + 1);
         self.column = Some(text[line_start..start].chars().count() + 1);
         self.width = text.get(start..end).map_or(1, |s| s.chars().count().max(1));

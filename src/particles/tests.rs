@@ -113,6 +113,7 @@ fn graded_body_is_finer_near_the_zone() {
     for (x, d) in p.pos.iter().zip(&nn) {
         assert!(*d <= local_spacing(body, *x) * 1.01, "hole at {x:?}: {d}");
     }
+    assert_eq!(p.len(), 581, "graded footing count changed");
     assert!(p.len() > fill_bodies(&scene(FOOTING)).len());
 }
 
