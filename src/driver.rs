@@ -413,6 +413,11 @@ pub fn run(
             let file = format!("particles_{step:05}.vtu");
             write_step_vtu(&opts.out.join(&file), scene, &state, &prep, &res)?;
             series.push(state.time, &file);
+            if !state.rigid.is_empty() {
+                let rfile = format!("rigid_{step:05}.vtu");
+                write_rigid_vtu(&opts.out.join(&rfile), &state.rigid, &res.forces)?;
+                series.push_part(state.time, &rfile, 1);
+            }
             series.write(&opts.out.join("series.pvd"))?;
         }
         prep.timings.output = t3.elapsed().as_secs_f64();
@@ -597,6 +602,37 @@ fn write_step_vtu(
         data: &diss,
     }];
     crate::output::write_mesh_vtu(path, &p.pos, &tris, &fields, &cells, scene.output.compress)?;
+    Ok(())
+}
+
+/// Rigid bodies as polygons (circles as 64-gons) with their velocity and
+/// the force of the soil on them.
+fn write_rigid_vtu(path: &Path, rigid: &[Rigid], forces: &[[f64; 2]]) -> Result<(), Error> {
+    let outlines: Vec<Vec<[f64; 2]>> = rigid.iter().map(|r| r.shape.outline(64)).collect();
+    let vel: Vec<f64> = rigid
+        .iter()
+        .flat_map(|r| [r.velocity[0], r.velocity[1], 0.0])
+        .collect();
+    let force: Vec<f64> = forces.iter().flat_map(|f| [f[0], f[1], 0.0]).collect();
+    let id: Vec<f64> = (0..rigid.len()).map(|i| i as f64).collect();
+    let cells = [
+        Field {
+            name: "velocity",
+            components: 3,
+            data: &vel,
+        },
+        Field {
+            name: "force",
+            components: 3,
+            data: &force,
+        },
+        Field {
+            name: "rigid_body",
+            components: 1,
+            data: &id,
+        },
+    ];
+    crate::output::write_polylines_vtu(path, &outlines, &cells)?;
     Ok(())
 }
 

@@ -1,0 +1,108 @@
+//! The `pfem` binary on good and bad scenes: exit codes, messages, and
+//! nothing written for bad input.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn pfem() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_pfem"))
+}
+
+fn bad_scenes() -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir("tests/bad_scenes")
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn check_rejects_every_bad_scene_with_exit_2_naming_file_and_key() {
+    let scenes = bad_scenes();
+    assert!(scenes.len() >= 8);
+    for path in scenes {
+        let out = pfem().arg("check").arg(&path).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "{}: exit {:?}\n{err}",
+            path.display(),
+            out.status.code()
+        );
+        assert!(
+            err.contains(&path.display().to_string()),
+            "{}: message does not name the file:\n{err}",
+            path.display()
+        );
+        assert!(
+            err.contains("fix:"),
+            "{}: no fix in:\n{err}",
+            path.display()
+        );
+        assert!(
+            !err.contains("panicked"),
+            "{}: panic:\n{err}",
+            path.display()
+        );
+        // The key path is named: `error: <key>: …`.
+        let first = err.lines().next().unwrap_or_default();
+        let key = first
+            .trim_start_matches("error: ")
+            .split(": ")
+            .next()
+            .unwrap_or_default();
+        assert!(
+            !key.is_empty() && !key.contains(' '),
+            "{}: no key in {first:?}",
+            path.display()
+        );
+        assert!(
+            out.stdout.is_empty(),
+            "{}: check printed a result for a bad scene",
+            path.display()
+        );
+    }
+}
+
+#[test]
+fn run_on_a_bad_scene_writes_nothing() {
+    let tmp = std::env::temp_dir().join(format!("pfem-cli-bad-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&tmp);
+    for path in bad_scenes() {
+        let out_dir = tmp.join(path.file_stem().unwrap());
+        let out = pfem()
+            .arg("run")
+            .arg(&path)
+            .arg("--out")
+            .arg(&out_dir)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{}", path.display());
+        assert!(
+            !out_dir.exists(),
+            "{}: output directory created for a bad scene",
+            path.display()
+        );
+    }
+}
+
+#[test]
+fn check_prints_the_model_of_a_good_scene() {
+    let out = pfem()
+        .args(["check", "tests/scenes/footing_small.toml"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let text = String::from_utf8_lossy(&out.stdout);
+    for key in ["particles", "elements", "cones", "unknowns"] {
+        let line = text
+            .lines()
+            .find(|l| l.starts_with(key))
+            .unwrap_or_else(|| panic!("no {key} line in\n{text}"));
+        let n: usize = line.split_whitespace().nth(1).unwrap().parse().unwrap();
+        assert!(n > 0, "{line}");
+    }
+}
