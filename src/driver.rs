@@ -1,6 +1,9 @@
 //! The time loop: `partition → remesh → assemble → solve → update → output`.
 
-use crate::assembly::{assemble_elements, ColKey, MaterialForm, PartAssembly, RowKey, StepParams};
+use crate::assembly::{
+    assemble_elements, stress_point_operators, ColKey, MaterialForm, PartAssembly, RowKey,
+    StepParams, OPS_LEN,
+};
 use crate::config::{ElementKind, Mode, Scene};
 use crate::error::Error;
 use crate::mesh::{self, Element, NodeKey, ParticleLookup};
@@ -8,7 +11,7 @@ use crate::output::{Field, History, Series};
 use crate::particles::{fill_bodies, Particles};
 use crate::partition::build_parts;
 use crate::program::ConicProgram;
-use crate::remesh::{boundary_edges, local_spacing, mesh_part};
+use crate::remesh::{boundary_edges, mesh_part};
 use crate::rigid::{assemble_contacts, body_forces, detect, BoundaryNode, Contact, Rigid};
 use crate::solve::{solve, Solution};
 use pfem_kernels::{stress_from_multipliers, D2};
@@ -26,10 +29,12 @@ pub struct RunOptions {
     pub parts: usize,
     /// Draw a progress bar.
     pub progress: bool,
+    /// Continue from the latest checkpoint in `out`.
+    pub resume: bool,
 }
 
 /// The evolving state: particles and rigid bodies.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct State {
     /// Particles.
     pub particles: Particles,
@@ -39,13 +44,26 @@ pub struct State {
     pub time: f64,
     /// Steps done.
     pub step: usize,
+    /// Nominal spacing of each particle (its body's spacing function at its
+    /// initial position): the yardstick of the step-size control.
+    pub spacing: Vec<f64>,
 }
 
 impl State {
     /// The initial state of a scene.
     pub fn new(scene: &Scene) -> Self {
+        let particles = fill_bodies(scene);
+        let spacing = (0..particles.len())
+            .map(|i| {
+                crate::particles::local_spacing(
+                    &scene.bodies[particles.body[i] as usize],
+                    particles.pos[i],
+                )
+            })
+            .collect();
         State {
-            particles: fill_bodies(scene),
+            spacing,
+            particles,
             rigid: scene.rigid_bodies.iter().map(Rigid::new).collect(),
             time: 0.0,
             step: 0,
@@ -91,6 +109,8 @@ pub struct Prepared {
     pub program: ConicProgram,
     /// Total mesh area.
     pub area: f64,
+    /// Local particle spacing (nearest-neighbour distance), by particle.
+    pub h: Vec<f64>,
     /// Phase timings so far.
     pub timings: Timings,
 }
@@ -116,12 +136,17 @@ pub fn material_forms(scene: &Scene) -> Vec<MaterialForm> {
         .collect()
 }
 
-/// Partition, remesh, assemble and gather the program of the current state.
-pub fn prepare(scene: &Scene, state: &State, parts: usize) -> Prepared {
+/// Partition, remesh, assemble and gather the program of the current state
+/// for a step of length `dt`.
+pub fn prepare(scene: &Scene, state: &State, parts: usize, dt: f64) -> Prepared {
     let t0 = Instant::now();
     let p = &state.particles;
     let ids: Vec<u64> = p.id.iter().map(|i| i.0).collect();
-    let h = local_spacing(&p.pos);
+    // The alpha-shape yardstick is each particle's nominal spacing (its
+    // body's spacing function at its initial position), not its current
+    // nearest-neighbour distance: a dilating granular flow keeps its mesh,
+    // while a true separation (wider than ~2α·h) still opens.
+    let h = state.spacing.clone();
     let h_max = h.iter().cloned().fold(0.0, f64::max);
     let alpha = scene.mesh.alpha;
     let clouds = build_parts(&ids, &p.pos, &h, parts.max(1), 2.0 * alpha * h_max);
@@ -136,7 +161,7 @@ pub fn prepare(scene: &Scene, state: &State, parts: usize) -> Prepared {
     let t1 = Instant::now();
     let forms = material_forms(scene);
     let params = StepParams {
-        dt: scene.time.dt,
+        dt,
         gravity: scene.gravity,
         inertia: scene.mode == Mode::Dynamic,
         element: scene.mesh.element,
@@ -162,8 +187,8 @@ pub fn prepare(scene: &Scene, state: &State, parts: usize) -> Prepared {
         .map(|b| material_of(scene, b).cohesion)
         .collect();
     let nodes = boundary_nodes(&triangles, p, &h, scene.mesh.element, &cohesion);
-    let contacts = detect(&nodes, rigid, scene.time.dt);
-    assemblies.push(assemble_contacts(&contacts, rigid, scene.time.dt));
+    let contacts = detect(&nodes, rigid, dt);
+    assemblies.push(assemble_contacts(&contacts, rigid, dt));
     let program = ConicProgram::gather(&assemblies);
     Prepared {
         elements,
@@ -171,6 +196,7 @@ pub fn prepare(scene: &Scene, state: &State, parts: usize) -> Prepared {
         contacts,
         program,
         area,
+        h,
         timings: Timings {
             mesh: t_mesh,
             assemble: t1.elapsed().as_secs_f64(),
@@ -195,6 +221,7 @@ pub fn boundary_nodes(
     kind: ElementKind,
     cohesion: &[f64],
 ) -> Vec<BoundaryNode> {
+    let speed = |v: [f64; 2]| v[0].hypot(v[1]);
     let edges = boundary_edges(triangles);
     let end_share = if kind == ElementKind::T6 {
         1.0 / 6.0
@@ -222,6 +249,7 @@ pub fn boundary_nodes(
                 h: 0.5 * (h[e[0] as usize] + h[e[1] as usize]),
                 length: 4.0 / 6.0 * len,
                 cohesion: cohesion[p.body[e[0] as usize] as usize],
+                speed: speed(mesh::mid(p.vel[e[0] as usize], p.vel[e[1] as usize])),
             });
         }
     }
@@ -234,6 +262,7 @@ pub fn boundary_nodes(
             h: h[id as usize],
             length,
             cohesion: cohesion[p.body[id as usize] as usize],
+            speed: speed(p.vel[id as usize]),
         });
     }
     out.sort_by(|a, b| a.key.cmp(&b.key));
@@ -255,10 +284,18 @@ pub struct StepResult {
     pub iterations: u32,
     /// Objective value.
     pub objective: f64,
+    /// Kinetic energy of the new velocities with the lumped mass, `½ vᵀMv`.
+    pub kinetic_energy: f64,
 }
 
 /// Reads velocities, stresses, dissipation and body forces from a solution.
-pub fn extract(scene: &Scene, state: &State, prep: &Prepared, sol: &Solution) -> StepResult {
+pub fn extract(
+    scene: &Scene,
+    state: &State,
+    prep: &Prepared,
+    sol: &Solution,
+    dt: f64,
+) -> StepResult {
     let prog = &prep.program;
     let col = |k: ColKey| prog.cols.binary_search(&k).ok();
     let mut velocity = state.particles.vel.clone();
@@ -282,26 +319,40 @@ pub fn extract(scene: &Scene, state: &State, prep: &Prepared, sol: &Solution) ->
     };
     let mut stress = Vec::with_capacity(prep.elements.len() * points);
     let mut dissipation = Vec::with_capacity(prep.elements.len());
+    let mut ops = [0.0; OPS_LEN];
     for e in &prep.elements {
         let form = &forms[e.body as usize].dissipation;
+        let (nodes, _, _) = stress_point_operators(e, scene.mesh.element, &mut ops);
+        let v: Vec<f64> = e.nodes[..nodes]
+            .iter()
+            .flat_map(|n| [0u8, 1].map(|c| col(ColKey::Vel(*n, c)).map_or(0.0, |j| sol.x[j])))
+            .collect();
+        let cols = 2 * nodes;
+        // Plastic power: Σ_k σ_k · Ē_k v (the dissipation at the optimum).
         let mut d = 0.0;
-        for k in 0..points as u8 {
+        for k in 0..points {
             let mut z = Vec::with_capacity(form.rows());
             for sub in 0..form.cones.len() as u8 {
-                z.extend(z_of(RowKey::Stress(e.key, k, sub)).unwrap_or_default());
+                z.extend(z_of(RowKey::Stress(e.key, k as u8, sub)).unwrap_or_default());
             }
             let mut s = [0.0; 3];
             stress_from_multipliers::<D2>(form, &z, &mut s);
-            stress.push([s[0], s[1], s[2] * std::f64::consts::FRAC_1_SQRT_2]);
-            for a in 0..form.n_aux {
-                if let Some(j) = col(ColKey::Aux(e.key, k, a as u8)) {
-                    d += form.objective[a] * sol.x[j];
-                }
+            let ebar = &ops[k * 3 * cols..(k + 1) * 3 * cols];
+            for (i, si) in s.iter().enumerate() {
+                d += si * (0..cols).map(|c| ebar[i * cols + c] * v[c]).sum::<f64>();
             }
+            stress.push([s[0], s[1], s[2] * std::f64::consts::FRAC_1_SQRT_2]);
         }
         dissipation.push(d);
     }
-    let forces = body_forces(&prep.contacts, &state.rigid, scene.time.dt, &z_of);
+    let forces = body_forces(&prep.contacts, &state.rigid, dt, &z_of);
+    // P holds M/Δt on the velocity columns.
+    let p = &prog.p;
+    let kinetic_energy = (0..p.n)
+        .flat_map(|j| (p.colptr[j]..p.colptr[j + 1]).map(move |k| (j, k)))
+        .filter(|&(j, k)| p.rowval[k] == j)
+        .map(|(j, k)| 0.5 * p.nzval[k] * dt * sol.x[j] * sol.x[j])
+        .sum();
     StepResult {
         velocity,
         stress,
@@ -309,14 +360,14 @@ pub fn extract(scene: &Scene, state: &State, prep: &Prepared, sol: &Solution) ->
         forces,
         iterations: sol.iterations,
         objective: sol.objective,
+        kinetic_energy,
     }
 }
 
 /// Advances particles and rigid bodies by one step with the solved velocities.
 ///
 /// Particles in no element move ballistically (`v += Δt g` in dynamic mode).
-pub fn update(scene: &Scene, state: &mut State, prep: &Prepared, res: &StepResult) {
-    let dt = scene.time.dt;
+pub fn update(scene: &Scene, state: &mut State, prep: &Prepared, res: &StepResult, dt: f64) {
     let mut meshed = vec![false; state.particles.len()];
     for t in &prep.triangles {
         for &id in t {
@@ -329,8 +380,20 @@ pub fn update(scene: &Scene, state: &mut State, prep: &Prepared, res: &StepResul
         if !meshed[i] && scene.mode == Mode::Dynamic {
             v = [v[0] + dt * scene.gravity[0], v[1] + dt * scene.gravity[1]];
         }
+        let mut x = [p.pos[i][0] + dt * v[0], p.pos[i][1] + dt * v[1]];
+        if !meshed[i] {
+            // A free particle does not pass into a rigid body: it lands on
+            // its surface and loses its inward normal velocity.
+            for r in &state.rigid {
+                let pr = r.shape.project(x);
+                if pr.distance < 0.0 {
+                    x = pr.closest;
+                    v = land(v, r, pr.normal);
+                }
+            }
+        }
         p.vel[i] = v;
-        p.pos[i] = [p.pos[i][0] + dt * v[0], p.pos[i][1] + dt * v[1]];
+        p.pos[i] = x;
     }
     for r in &mut state.rigid {
         r.advance(dt);
@@ -339,25 +402,161 @@ pub fn update(scene: &Scene, state: &mut State, prep: &Prepared, res: &StepResul
     state.step += 1;
 }
 
-/// Runs a scene to its end, writing VTK series, history.csv and summary.json.
+/// Velocity of a free particle that lands on a rigid body with outward
+/// normal `n`: the inward normal relative velocity is removed and the
+/// tangential one reduced by the interface's friction impulse (Coulomb:
+/// by at most `μ·|Δv_n|`; rough: to zero; smooth: unchanged).
+fn land(v: [f64; 2], r: &Rigid, n: [f64; 2]) -> [f64; 2] {
+    let rel = [v[0] - r.velocity[0], v[1] - r.velocity[1]];
+    let vn = rel[0] * n[0] + rel[1] * n[1];
+    if vn >= 0.0 {
+        return v;
+    }
+    let t = [-n[1], n[0]];
+    let vt = rel[0] * t[0] + rel[1] * t[1];
+    let vt = match r.interface {
+        crate::config::Interface::Smooth | crate::config::Interface::Adhesion(_) => vt,
+        crate::config::Interface::Rough => 0.0,
+        crate::config::Interface::Friction(mu) => vt.signum() * (vt.abs() - mu * (-vn)).max(0.0),
+    };
+    [r.velocity[0] + vt * t[0], r.velocity[1] + vt * t[1]]
+}
+
+/// Figures carried from step to step (and through checkpoints) for the
+/// summary.
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Accumulated {
+    /// VTK series entries written so far.
+    pub series: Vec<(f64, String, u32)>,
+    /// Rigid-body forces of the first step.
+    pub first_forces: Vec<[f64; 2]>,
+    /// Mesh area of the first step.
+    pub area_initial: Option<f64>,
+    /// Largest kinetic energy seen.
+    pub max_kinetic_energy: f64,
+    /// Early failure-plane angle of a granular column (degrees).
+    pub failure_angle: Option<f64>,
+    /// The last step's figures.
+    pub last: Option<LastStep>,
+    /// Total step retries.
+    pub retries: u64,
+}
+
+/// The figures of the last solved step.
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct LastStep {
+    /// Elements.
+    pub elements: usize,
+    /// Unknowns.
+    pub unknowns: usize,
+    /// Rows.
+    pub rows: usize,
+    /// Non-zeros of A.
+    pub nonzeros: usize,
+    /// Cone blocks.
+    pub cones: usize,
+    /// IPM iterations.
+    pub iterations: u32,
+    /// Objective.
+    pub objective: f64,
+    /// Mesh area.
+    pub area: f64,
+    /// Kinetic energy.
+    pub kinetic_energy: f64,
+    /// Rigid-body forces.
+    pub forces: Vec<[f64; 2]>,
+}
+
+/// A checkpoint: everything a resumed run needs to continue bit for bit.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Checkpoint {
+    /// The state after `state.step` steps.
+    pub state: State,
+    /// The accumulated figures.
+    pub acc: Accumulated,
+}
+
+/// A solved step.
+pub struct Solved {
+    /// Mesh and program.
+    pub prep: Prepared,
+    /// Fields.
+    pub res: StepResult,
+    /// Δt used.
+    pub dt: f64,
+    /// Retries needed.
+    pub retries: u32,
+}
+
+/// Solves the step at the scene's Δt; after a solver failure, or (dynamic
+/// mode) a particle moving more than `max_crossing` of its spacing, retries
+/// with Δt/2, up to `max_retries` times.
 ///
 /// # Errors
-/// A solver failure names the step; nothing is written for a failed step.
-pub fn run(
-    scene: &Scene,
-    scene_path: &Path,
-    opts: &RunOptions,
-) -> Result<serde_json::Value, Error> {
-    let wall = Instant::now();
-    let mut state = State::new(scene);
-    std::fs::create_dir_all(&opts.out).map_err(|e| Error::Io {
-        path: opts.out.clone(),
-        source: e,
-    })?;
+/// The last solver failure, with the step, when every retry failed.
+pub fn solve_step(scene: &Scene, state: &State, parts: usize) -> Result<Solved, Error> {
+    let mut dt = scene.time.dt;
+    let mut retries = 0;
+    loop {
+        let mut prep = prepare(scene, state, parts, dt);
+        if prep.elements.is_empty() {
+            return Err(Error::Mesh {
+                step: state.step + 1,
+                message: "the mesh has no elements".into(),
+            });
+        }
+        let t = Instant::now();
+        let outcome = solve(&prep.program, &scene.solver);
+        prep.timings.solve = t.elapsed().as_secs_f64();
+        let can_retry = retries < scene.time.max_retries;
+        match outcome {
+            Err(e) if !can_retry => {
+                return Err(Error::Solve {
+                    step: state.step + 1,
+                    time: state.time,
+                    source: e,
+                })
+            }
+            Err(_) => {}
+            Ok(sol) => {
+                let res = extract(scene, state, &prep, &sol, dt);
+                let crossing = max_crossing(state, &prep, &res, dt);
+                if scene.mode == Mode::QuasiStatic
+                    || crossing <= scene.time.max_crossing
+                    || !can_retry
+                {
+                    return Ok(Solved {
+                        prep,
+                        res,
+                        dt,
+                        retries,
+                    });
+                }
+            }
+        }
+        retries += 1;
+        dt *= 0.5;
+    }
+}
+
+/// Largest move of a meshed particle in one step, in units of its nominal spacing.
+fn max_crossing(state: &State, prep: &Prepared, res: &StepResult, dt: f64) -> f64 {
+    prep.triangles
+        .iter()
+        .flatten()
+        .map(|&id| {
+            let v = res.velocity[id as usize];
+            dt * v[0].hypot(v[1]) / state.spacing[id as usize]
+        })
+        .fold(0.0, f64::max)
+}
+
+fn history_columns(state: &State) -> Vec<String> {
     let mut columns: Vec<String> = [
         "step",
         "time",
         "dt",
+        "retries",
         "particles",
         "elements",
         "area",
@@ -376,60 +575,97 @@ pub fn run(
             columns.push(format!("{}_{c}", r.name));
         }
     }
-    let cols: Vec<&str> = columns.iter().map(String::as_str).collect();
-    let mut history = History::create(&opts.out.join("history.csv"), &cols)?;
-    let mut series = Series::default();
-    let bar = progress_bar(scene.time.steps as u64, opts.progress);
-    let mut last: Option<(Prepared, StepResult)> = None;
-    let mut first_force: Vec<[f64; 2]> = Vec::new();
-    let area0 = std::cell::Cell::new(None::<f64>);
-    for _ in 0..scene.time.steps {
-        let mut prep = prepare(scene, &state, opts.parts);
-        if prep.elements.is_empty() {
-            return Err(Error::Mesh {
-                step: state.step + 1,
-                message: "the mesh has no elements".into(),
-            });
-        }
-        let t2 = Instant::now();
-        let sol = solve(&prep.program, &scene.solver).map_err(|e| Error::Solve {
-            step: state.step + 1,
-            time: state.time,
+    columns
+}
+
+/// Number of leading timing columns' position in a history row: the columns
+/// from `t_mesh` on (up to the rigid bodies) are wall-clock timings.
+pub const HISTORY_TIMING_COLUMNS: std::ops::Range<usize> = 9..13;
+
+/// Runs a scene to its end, writing VTK series, history.csv, summary.json
+/// and checkpoints; with `opts.resume`, continues from the latest checkpoint
+/// in `opts.out`.
+///
+/// # Errors
+/// A solver failure names the step; nothing is written for a failed step.
+pub fn run(
+    scene: &Scene,
+    scene_path: &Path,
+    opts: &RunOptions,
+) -> Result<serde_json::Value, Error> {
+    let wall = Instant::now();
+    let ckpt_path = opts.out.join("checkpoint.json");
+    let (mut state, mut acc) = if opts.resume {
+        let text = std::fs::read_to_string(&ckpt_path).map_err(|e| Error::Io {
+            path: ckpt_path.clone(),
             source: e,
         })?;
-        prep.timings.solve = t2.elapsed().as_secs_f64();
-        let res = extract(scene, &state, &prep, &sol);
-        if first_force.is_empty() {
-            first_force = res.forces.clone();
-        }
-        if area0.get().is_none() {
-            area0.set(Some(prep.area));
-        }
-        let t3 = Instant::now();
+        let ck: Checkpoint = serde_json::from_str(&text).map_err(|e| Error::Io {
+            path: ckpt_path.clone(),
+            source: std::io::Error::new(std::io::ErrorKind::InvalidData, e),
+        })?;
+        (ck.state, ck.acc)
+    } else {
+        std::fs::create_dir_all(&opts.out).map_err(|e| Error::Io {
+            path: opts.out.clone(),
+            source: e,
+        })?;
+        (State::new(scene), Accumulated::default())
+    };
+    let columns = history_columns(&state);
+    let cols: Vec<&str> = columns.iter().map(String::as_str).collect();
+    let history_path = opts.out.join("history.csv");
+    let mut history = if opts.resume {
+        History::resume(&history_path, &cols, state.step)?
+    } else {
+        History::create(&history_path, &cols)?
+    };
+    let mut series = Series::default();
+    for (t, f, part) in &acc.series {
+        series.push_part(*t, f.clone(), *part);
+    }
+    let column = scene
+        .report
+        .granular_column
+        .as_ref()
+        .and_then(|n| ColumnReport::new(scene, n));
+    let bar = progress_bar(scene.time.steps as u64, opts.progress);
+    bar.set_position(state.step as u64);
+    let mut timings = Timings::default();
+    while state.step < scene.time.steps {
+        let Solved {
+            mut prep,
+            res,
+            dt,
+            retries,
+        } = solve_step(scene, &state, opts.parts)?;
         let step = state.step + 1;
+        let t3 = Instant::now();
         let write_vtk =
             scene.output.vtk && (step % scene.output.every == 0 || step == scene.time.steps);
         if write_vtk {
             let file = format!("particles_{step:05}.vtu");
             write_step_vtu(&opts.out.join(&file), scene, &state, &prep, &res)?;
             series.push(state.time, &file);
+            acc.series.push((state.time, file, 0));
             if !state.rigid.is_empty() {
                 let rfile = format!("rigid_{step:05}.vtu");
                 write_rigid_vtu(&opts.out.join(&rfile), &state.rigid, &res.forces)?;
                 series.push_part(state.time, &rfile, 1);
+                acc.series.push((state.time, rfile, 1));
             }
             series.write(&opts.out.join("series.pvd"))?;
         }
         prep.timings.output = t3.elapsed().as_secs_f64();
-        let ke = kinetic_energy(scene, &prep, &res);
         let mut row = vec![
             step as f64,
             state.time,
-            scene.time.dt,
+            dt,
+            retries as f64,
             state.particles.len() as f64,
             prep.elements.len() as f64,
             prep.area,
-            ke,
+            res.kinetic_energy,
             res.iterations as f64,
             prep.timings.mesh,
             prep.timings.assemble,
@@ -441,83 +677,195 @@ pub fn run(
             row.extend([lo[0], lo[1], f[0], f[1]]);
         }
         history.row(&row)?;
-        update(scene, &mut state, &prep, &res);
+        timings.mesh += prep.timings.mesh;
+        timings.assemble += prep.timings.assemble;
+        timings.solve += prep.timings.solve;
+        timings.output += prep.timings.output;
+
+        if acc.first_forces.is_empty() {
+            acc.first_forces = res.forces.clone();
+            acc.area_initial = Some(prep.area);
+        }
+        acc.max_kinetic_energy = acc.max_kinetic_energy.max(res.kinetic_energy);
+        acc.retries += retries as u64;
+        if let Some(c) = &column {
+            if acc.failure_angle.is_none() && state.time >= c.failure_time {
+                acc.failure_angle = c.failure_angle(&state, &res);
+            }
+        }
+        acc.last = Some(LastStep {
+            elements: prep.elements.len(),
+            unknowns: prep.program.n(),
+            rows: prep.program.m(),
+            nonzeros: prep.program.nnz(),
+            cones: prep.program.cones.len(),
+            iterations: res.iterations,
+            objective: res.objective,
+            area: prep.area,
+            kinetic_energy: res.kinetic_energy,
+            forces: res.forces.clone(),
+        });
+        update(scene, &mut state, &prep, &res, dt);
         bar.inc(1);
-        last = Some((prep, res));
+        let every = scene.output.checkpoint_every;
+        if every > 0 && state.step % every == 0 && state.step < scene.time.steps {
+            let ck = serde_json::to_value(Checkpoint {
+                state: state.clone(),
+                acc: acc.clone(),
+            })
+            .expect("checkpoint serialises");
+            crate::output::write_json_atomic(&ckpt_path, &ck)?;
+        }
     }
     bar.finish_and_clear();
-    let (prep, res) = last.expect("at least one step");
+    let last = acc.last.clone().unwrap_or_default();
     let mut summary = serde_json::json!({
         "scene": scene.name,
-        "scene_file": scene_path.display().to_string(),
         "mode": scene.mode,
         "element": scene.mesh.element,
         "steps": state.step,
         "time": state.time,
         "particles": state.particles.len(),
-        "elements": prep.elements.len(),
-        "unknowns": prep.program.n(),
-        "rows": prep.program.m(),
-        "nonzeros": prep.program.nnz(),
-        "cones": prep.program.cones.len(),
-        "ipm_iterations": res.iterations,
-        "objective": res.objective,
-        "area_initial": area0.get(),
-        "area_final": prep.area,
-        "parts": opts.parts,
+        "elements": last.elements,
+        "unknowns": last.unknowns,
+        "rows": last.rows,
+        "nonzeros": last.nonzeros,
+        "cones": last.cones,
+        "ipm_iterations": last.iterations,
+        "objective": last.objective,
+        "area_initial": acc.area_initial,
+        "area_final": last.area,
+        "kinetic_energy_final": last.kinetic_energy,
+        "kinetic_energy_max": acc.max_kinetic_energy,
+        "retries": acc.retries,
     });
     if let Some(name) = &scene.report.bearing_capacity {
-        if let Some(bc) = bearing_capacity(scene, &state, &prep, name, &first_force) {
+        if let Some(bc) = bearing_capacity(scene, &state, name, &acc.first_forces) {
             summary["bearing_capacity_factor"] = bc.into();
         }
+    }
+    if let Some(c) = &column {
+        summary["granular_column"] = c.summary(&state, acc.failure_angle);
     }
     let bodies: Vec<_> = state
         .rigid
         .iter()
-        .zip(&res.forces)
+        .zip(&last.forces)
         .map(|(r, f)| serde_json::json!({"name": r.name, "displacement": r.displacement, "force": f}))
         .collect();
     summary["rigid_bodies"] = bodies.into();
-    summary["wall_seconds"] = wall.elapsed().as_secs_f64().into();
     crate::output::write_json_atomic(&opts.out.join("summary.json"), &summary)?;
+    // Wall-clock figures vary run to run: kept apart from summary.json.
+    let t = serde_json::json!({
+        "scene_file": scene_path.display().to_string(),
+        "parts": opts.parts,
+        "wall_seconds": wall.elapsed().as_secs_f64(),
+        "seconds_mesh": timings.mesh,
+        "seconds_assemble": timings.assemble,
+        "seconds_solve": timings.solve,
+        "seconds_output": timings.output,
+    });
+    crate::output::write_json_atomic(&opts.out.join("timings.json"), &t)?;
     Ok(summary)
+}
+
+/// Headline numbers of a granular column collapse (Lube et al. 2005).
+struct ColumnReport {
+    body: u32,
+    /// Initial left side (the wall), base (the floor), width L₀, height H₀.
+    x0: f64,
+    y0: f64,
+    l0: f64,
+    h0: f64,
+    spacing: f64,
+    /// Time of the early failure-plane measurement, ½·√(H₀/g).
+    failure_time: f64,
+    initial: Vec<[f64; 2]>,
+}
+
+impl ColumnReport {
+    fn new(scene: &Scene, name: &str) -> Option<Self> {
+        let body = scene.bodies.iter().position(|b| b.name == name)? as u32;
+        let p = fill_bodies(scene);
+        let pts: Vec<[f64; 2]> = (0..p.len())
+            .filter(|&i| p.body[i] == body)
+            .map(|i| p.pos[i])
+            .collect();
+        let (mut lo, mut hi) = ([f64::MAX; 2], [f64::MIN; 2]);
+        for q in &pts {
+            for c in 0..2 {
+                lo[c] = lo[c].min(q[c]);
+                hi[c] = hi[c].max(q[c]);
+            }
+        }
+        let g = scene.gravity[0].hypot(scene.gravity[1]).max(1e-12);
+        let h0 = hi[1] - lo[1];
+        Some(ColumnReport {
+            body,
+            x0: lo[0],
+            y0: lo[1],
+            l0: hi[0] - lo[0],
+            h0,
+            spacing: scene.bodies[body as usize].spacing,
+            failure_time: 0.5 * (h0 / g).sqrt(),
+            initial: p.pos.clone(),
+        })
+    }
+
+    /// Angle to the horizontal of the early failure plane: from the toe
+    /// (initial right-hand foot) to the first point of the initial top
+    /// surface that moves faster than a tenth of the fastest particle.
+    fn failure_angle(&self, state: &State, res: &StepResult) -> Option<f64> {
+        let p = &state.particles;
+        let ids: Vec<usize> = (0..p.len()).filter(|&i| p.body[i] == self.body).collect();
+        let speed = |i: usize| res.velocity[i][0].hypot(res.velocity[i][1]);
+        let vmax = ids.iter().map(|&i| speed(i)).fold(0.0, f64::max);
+        let top = self.y0 + self.h0 - 0.6 * self.spacing;
+        let xb = ids
+            .iter()
+            .filter(|&&i| self.initial[i][1] >= top && speed(i) > 0.1 * vmax)
+            .map(|&i| self.initial[i][0])
+            .fold(f64::MAX, f64::min);
+        let run = self.x0 + self.l0 - xb;
+        (xb < f64::MAX && run > 0.0).then(|| (self.h0 / run).atan().to_degrees())
+    }
+
+    fn summary(&self, state: &State, failure_angle: Option<f64>) -> serde_json::Value {
+        let p = &state.particles;
+        let ids = (0..p.len()).filter(|&i| p.body[i] == self.body);
+        let runout = ids.clone().map(|i| p.pos[i][0]).fold(f64::MIN, f64::max) - self.x0;
+        let height = ids.map(|i| p.pos[i][1]).fold(f64::MIN, f64::max) - self.y0;
+        let a = self.h0 / self.l0;
+        let lube = if a < 1.8 {
+            1.2 * a
+        } else {
+            1.9 * a.powf(2.0 / 3.0)
+        };
+        serde_json::json!({
+            "initial_width": self.l0,
+            "initial_height": self.h0,
+            "aspect_ratio": a,
+            "runout": runout,
+            "final_height": height,
+            "normalised_runout": (runout - self.l0) / self.l0,
+            "lube_normalised_runout": lube,
+            "final_height_over_initial": height / self.h0,
+            "failure_angle_deg": failure_angle,
+        })
+    }
 }
 
 /// `F/(c·B)` at first contact: F the body's force against its motion, B its
 /// width across the motion, c the cohesion of the soil it touches.
-fn bearing_capacity(
-    scene: &Scene,
-    state: &State,
-    prep: &Prepared,
-    name: &str,
-    forces: &[[f64; 2]],
-) -> Option<f64> {
+fn bearing_capacity(scene: &Scene, state: &State, name: &str, forces: &[[f64; 2]]) -> Option<f64> {
     let bi = state.rigid.iter().position(|r| r.name == name)?;
     let r = &state.rigid[bi];
     let v = r.velocity;
     let s = v[0].hypot(v[1]);
-    let f = forces[bi];
+    let f = forces.get(bi)?;
     let force = -(f[0] * v[0] + f[1] * v[1]) / s;
-    let soil = prep.contacts.iter().find(|c| c.body as usize == bi)?.node.0;
-    let c = material_of(
-        scene,
-        &scene.bodies[state.particles.body[soil as usize] as usize],
-    )
-    .cohesion;
-    Some(force / (c * r.width_across_motion()))
-}
-
-fn kinetic_energy(scene: &Scene, prep: &Prepared, res: &StepResult) -> f64 {
-    let forms = material_forms(scene);
-    prep.elements
-        .iter()
-        .map(|e| {
-            let rho = forms[e.body as usize].density;
-            let v: Vec<[f64; 2]> = e.key.iter().map(|&i| res.velocity[i as usize]).collect();
-            let v2: f64 = v.iter().map(|v| v[0] * v[0] + v[1] * v[1]).sum::<f64>() / 3.0;
-            0.5 * rho * element_area(e) * v2
-        })
-        .sum()
+    let material = scene.bodies.first().map(|b| material_of(scene, b))?;
+    Some(force / (material.cohesion * r.width_across_motion()))
 }
 
 fn write_step_vtu(

@@ -33,6 +33,9 @@ enum Command {
         /// Never draw the progress bar.
         #[arg(long)]
         quiet: bool,
+        /// Continue the run in DIR from its latest checkpoint (DIR is also the output directory).
+        #[arg(long, value_name = "DIR", conflicts_with = "out")]
+        resume: Option<PathBuf>,
     },
     /// Validate a scene and print what would be modelled; writes nothing.
     Check {
@@ -49,7 +52,8 @@ fn main() -> ExitCode {
             out,
             parts,
             quiet,
-        } => run(scene, out, parts, quiet),
+            resume,
+        } => run(scene, out, parts, quiet, resume),
         Command::Check { scene } => check(scene),
     };
     match result {
@@ -65,7 +69,13 @@ fn main() -> ExitCode {
     }
 }
 
-fn run(path: PathBuf, out: Option<PathBuf>, parts: usize, quiet: bool) -> Result<(), pfem::Error> {
+fn run(
+    path: PathBuf,
+    out: Option<PathBuf>,
+    parts: usize,
+    quiet: bool,
+    resume: Option<PathBuf>,
+) -> Result<(), pfem::Error> {
     let scene = Scene::load(&path)?;
     if parts == 0 {
         return Err(pfem::Error::Scene(pfem::config::SceneError::new(
@@ -75,11 +85,15 @@ fn run(path: PathBuf, out: Option<PathBuf>, parts: usize, quiet: bool) -> Result
             "pass --parts 1 or more",
         )));
     }
-    let out = out.unwrap_or_else(|| PathBuf::from("out").join(&scene.name));
+    let resuming = resume.is_some();
+    let out = resume
+        .or(out)
+        .unwrap_or_else(|| PathBuf::from("out").join(&scene.name));
     let opts = RunOptions {
         out: out.clone(),
         parts,
         progress: !quiet,
+        resume: resuming,
     };
     let summary = driver::run(&scene, &path, &opts)?;
     println!(
@@ -93,7 +107,7 @@ fn run(path: PathBuf, out: Option<PathBuf>, parts: usize, quiet: bool) -> Result
 fn check(path: PathBuf) -> Result<(), pfem::Error> {
     let scene = Scene::load(&path)?;
     let state = State::new(&scene);
-    let prep = driver::prepare(&scene, &state, 1);
+    let prep = driver::prepare(&scene, &state, 1, scene.time.dt);
     let p = &prep.program;
     println!("scene       {} ({})", scene.name, path.display());
     println!(

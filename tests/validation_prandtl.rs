@@ -22,6 +22,7 @@ fn nc(scene: &Scene, name: &str) -> (f64, serde_json::Value, PathBuf) {
         out: out.clone(),
         parts: 2,
         progress: false,
+        resume: false,
     };
     let s = run(scene, Path::new(name), &opts).expect("footing run succeeds");
     (

@@ -152,24 +152,10 @@ pub fn assemble_elements(
     params: &StepParams,
 ) -> PartAssembly {
     let mut out = PartAssembly::default();
-    let mut ops = [0.0; 3 * 3 * 12];
+    let mut ops = [0.0; OPS_LEN];
     for e in elements {
         let form = &materials[e.body as usize];
-        let (nodes, points, area) = match params.element {
-            ElementKind::T6 => {
-                let area = linear_stress_operators::<Tri6>(&e.vertices, &mut ops);
-                (6, 3, area)
-            }
-            ElementKind::T3 => {
-                let mut vtx = [0.0; 3 * 3 * 6];
-                let area = linear_stress_operators::<Tri3>(&e.vertices, &mut vtx);
-                // One constant-stress point: Ē = Σ_k ∫ λ_k B = ∫ B.
-                for i in 0..18 {
-                    ops[i] = vtx[i] + vtx[18 + i] + vtx[36 + i];
-                }
-                (3, 1, area)
-            }
-        };
+        let (nodes, points, area) = stress_point_operators(e, params.element, &mut ops);
         debug_assert!(area > 0.0, "element {:?} is not counter-clockwise", e.key);
         let cols = 2 * nodes;
         for k in 0..points {
@@ -179,6 +165,33 @@ pub fn assemble_elements(
         lumped_terms(&mut out, e, nodes, area, form.density, params);
     }
     out
+}
+
+/// Length of the buffer for [`stress_point_operators`].
+pub const OPS_LEN: usize = 3 * 3 * 12;
+
+/// The strain-rate operators `Ē_k` of an element's stress points
+/// (T6: three vertices, `Ē_k = ∫ λ_k B`; T3: one, `Ē = ∫ B`), written into
+/// `ops` as `points × 3 × (2·nodes)`. Returns `(nodes, points, area)`.
+pub fn stress_point_operators(
+    e: &Element,
+    kind: ElementKind,
+    ops: &mut [f64; OPS_LEN],
+) -> (usize, usize, f64) {
+    match kind {
+        ElementKind::T6 => {
+            let area = linear_stress_operators::<Tri6>(&e.vertices, ops);
+            (6, 3, area)
+        }
+        ElementKind::T3 => {
+            let mut vtx = [0.0; 3 * 3 * 6];
+            let area = linear_stress_operators::<Tri3>(&e.vertices, &mut vtx);
+            for i in 0..18 {
+                ops[i] = vtx[i] + vtx[18 + i] + vtx[36 + i];
+            }
+            (3, 1, area)
+        }
+    }
 }
 
 /// Rows `−[G Ē, H]` of one stress point, one group per cone block.
@@ -217,6 +230,22 @@ fn assemble_point(
             }
         }
         row0 += cone.dim();
+    }
+    // Objective on the strain rate itself: dᵀ Ē v.
+    if form.objective_e.iter().any(|&d| d != 0.0) {
+        for c in 0..cols {
+            let q: f64 = (0..nsym)
+                .map(|i| form.objective_e[i] * ebar[i * cols + c])
+                .sum();
+            if q != 0.0 {
+                out.cols.push(ColTerm {
+                    col: ColKey::Vel(e.nodes[c / 2], (c % 2) as u8),
+                    source: Source::Element(e.key),
+                    q,
+                    p: 0.0,
+                });
+            }
+        }
     }
     for a in 0..form.n_aux {
         out.cols.push(ColTerm {

@@ -115,6 +115,7 @@ fn footing(cli: &Cli) -> Result<(), pfem::Error> {
             out: dir,
             parts: 1,
             progress: false,
+            resume: false,
         };
         let t = std::time::Instant::now();
         let result = run(&s, Path::new(&cli.scene), &opts);

@@ -54,6 +54,23 @@ pub struct TimeSettings {
     pub dt: f64,
     /// Number of steps (≥ 1).
     pub steps: usize,
+    /// A particle may move at most this fraction of its spacing in one step;
+    /// a step that would move one farther is retried with a smaller Δt
+    /// (default 0.5).
+    #[serde(default = "default_max_crossing")]
+    pub max_crossing: f64,
+    /// How many times a step is retried with Δt/2 after a solver failure or
+    /// a too-large move (default 4).
+    #[serde(default = "default_max_retries")]
+    pub max_retries: u32,
+}
+
+fn default_max_crossing() -> f64 {
+    0.5
+}
+
+fn default_max_retries() -> u32 {
+    4
 }
 
 /// Velocity element.
@@ -132,11 +149,15 @@ pub struct OutputSettings {
     pub vtk: bool,
     /// zlib-compress VTK data arrays.
     pub compress: bool,
+    /// Write a checkpoint every `checkpoint_every` steps (0: never); a run
+    /// resumes from the latest one with `pfem run SCENE --resume DIR`.
+    pub checkpoint_every: usize,
 }
 
 impl Default for OutputSettings {
     fn default() -> Self {
         Self {
+            checkpoint_every: 50,
             every: 1,
             vtk: true,
             compress: false,
@@ -282,4 +303,8 @@ pub struct Report {
     /// B its width across the direction of motion and c the cohesion of the
     /// soil it touches.
     pub bearing_capacity: Option<String>,
+    /// Deformable body whose runout and final height are reported as a
+    /// granular column collapse: runout measured from the column's initial
+    /// left side (the wall), height from its initial base (the floor).
+    pub granular_column: Option<String>,
 }

@@ -175,6 +175,19 @@ impl<'a> Checker<'a> {
             || "the number of steps must be ≥ 1, got 0".into(),
             "use steps ≥ 1",
         );
+        let mc = s.time.max_crossing;
+        self.require(
+            positive(mc) && mc <= 2.0,
+            "time.max_crossing",
+            || format!("max_crossing must be in (0, 2] (× spacing), got {mc}"),
+            "use max_crossing = 0.5 (the default)",
+        );
+        self.require(
+            s.time.max_retries <= 20,
+            "time.max_retries",
+            || format!("max_retries must be ≤ 20, got {}", s.time.max_retries),
+            "use max_retries = 4 (the default)",
+        );
         let a = s.mesh.alpha;
         self.require(
             a.is_finite() && a > 1.0 && a < 3.0,
@@ -501,8 +514,19 @@ impl<'a> Checker<'a> {
         }
     }
 
-    /// `report.bearing_capacity` names a moving rigid body.
+    /// `report.bearing_capacity` names a moving rigid body; `report.granular_column` a body.
     fn report(&mut self, s: &Scene) {
+        if let Some(name) = &s.report.granular_column {
+            if !s.bodies.iter().any(|b| &b.name == name) {
+                let names: Vec<String> =
+                    s.bodies.iter().map(|b| format!("\"{}\"", b.name)).collect();
+                self.fail(
+                    "report.granular_column",
+                    format!("no deformable body named \"{name}\""),
+                    format!("use one of: {}", names.join(", ")),
+                );
+            }
+        }
         let Some(name) = &s.report.bearing_capacity else {
             return;
         };

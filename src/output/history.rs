@@ -78,7 +78,52 @@ impl History {
         Ok(())
     }
 
-    /// The file being written.
+    /// Re-opens a history for a resumed run: checks that its header is
+    /// `columns`, keeps the first `keep_rows` rows (dropping any written after
+    /// the checkpoint) and appends from there.
+    ///
+    /// # Errors
+    /// If the file cannot be read, its header differs, or it has fewer rows.
+    pub fn resume(path: &Path, columns: &[&str], keep_rows: usize) -> Result<Self, OutputError> {
+        let text = std::fs::read_to_string(path).map_err(|e| OutputError::io(path, e))?;
+        let mut lines = text.lines();
+        let header = columns.join(",");
+        if lines.next() != Some(header.as_str()) {
+            return Err(OutputError::invalid(
+                path,
+                "its header does not match this scene",
+            ));
+        }
+        let rows: Vec<&str> = lines.take(keep_rows).collect();
+        if rows.len() < keep_rows {
+            return Err(OutputError::invalid(
+                path,
+                format!(
+                    "it has {} rows, the checkpoint needs {keep_rows}",
+                    rows.len()
+                ),
+            ));
+        }
+        let mut kept = header;
+        kept.push('\n');
+        for r in &rows {
+            kept.push_str(r);
+            kept.push('\n');
+        }
+        super::write_bytes_atomic(path, kept.as_bytes())?;
+        let file = std::fs::OpenOptions::new()
+            .append(true)
+            .open(path)
+            .map_err(|e| OutputError::io(path, e))?;
+        Ok(History {
+            path: path.to_path_buf(),
+            columns: columns.len(),
+            rows: keep_rows,
+            out: BufWriter::new(file),
+        })
+    }
+
+    /// The file written.
     pub fn path(&self) -> &Path {
         &self.path
     }

@@ -14,7 +14,7 @@ impl std::fmt::Display for ParticleId {
 }
 
 /// Particles as a struct of arrays; all vectors have the same length.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Particles {
     /// Global id.
     pub id: Vec<ParticleId>,

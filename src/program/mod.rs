@@ -123,7 +123,9 @@ impl ConicProgram {
 
         // Objective: sum in (column, source) order.
         let mut terms: Vec<_> = parts.iter().flat_map(|p| p.cols.iter().copied()).collect();
-        terms.sort_unstable_by(|x, y| (x.col, x.source).cmp(&(y.col, y.source)));
+        // Stable: terms of one source keep their emission order, so sums are
+        // formed in the same order whatever the number of parts.
+        terms.sort_by(|x, y| (x.col, x.source).cmp(&(y.col, y.source)));
         let mut q = vec![0.0; n];
         let mut pd = vec![0.0; n];
         let mut j = 0;

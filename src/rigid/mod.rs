@@ -15,7 +15,7 @@ use crate::mesh::NodeKey;
 use pfem_kernels::{contact_force, contact_rows, ContactCone, ContactRows, D2};
 
 /// A rigid body during a run.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Rigid {
     /// Name (from the scene).
     pub name: String,
@@ -84,6 +84,8 @@ pub struct BoundaryNode {
     pub length: f64,
     /// Cohesion of the soil at the node.
     pub cohesion: f64,
+    /// Speed of the node at the start of the step.
+    pub speed: f64,
 }
 
 /// A contact candidate: a boundary node near a rigid body.
@@ -110,7 +112,8 @@ impl Contact {
     }
 }
 
-/// Finds contact candidates: boundary nodes within `0.25·h + 2|V|Δt` of a body.
+/// Finds contact candidates: boundary nodes within `0.25·h + 2(|V| + |v|)Δt`
+/// of a body (`V` the body's, `v` the node's velocity at the start of the step).
 ///
 /// The result is sorted by (node, body), independent of the input order.
 pub fn detect(nodes: &[BoundaryNode], bodies: &[Rigid], dt: f64) -> Vec<Contact> {
@@ -119,7 +122,7 @@ pub fn detect(nodes: &[BoundaryNode], bodies: &[Rigid], dt: f64) -> Vec<Contact>
         let reach = 2.0 * dt * b.velocity[0].hypot(b.velocity[1]);
         let (lo, hi) = b.shape.bbox();
         for n in nodes {
-            let tol = 0.25 * n.h + reach;
+            let tol = 0.25 * n.h + reach + 2.0 * dt * n.speed;
             if n.pos[0] < lo[0] - tol
                 || n.pos[0] > hi[0] + tol
                 || n.pos[1] < lo[1] - tol

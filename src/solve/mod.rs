@@ -85,7 +85,7 @@ pub fn solve(prog: &ConicProgram, settings: &SolverSettings) -> Result<Solution,
     };
     let tol = settings.tolerance;
     let s = DefaultSettingsBuilder::default()
-        .verbose(false)
+        .verbose(std::env::var_os("PFEM_SOLVER_VERBOSE").is_some())
         .max_iter(settings.max_iter)
         .tol_gap_abs(tol)
         .tol_gap_rel(tol)

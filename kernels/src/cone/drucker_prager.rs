@@ -222,6 +222,7 @@ impl DeviatoricCone {
         DissipationForm {
             n_aux: 1,
             objective: vec![self.r0],
+            objective_e: vec![0.0; n],
             g,
             h,
             cones: vec![ConeKind::Zero(1), ConeKind::SecondOrder(n)],

@@ -70,13 +70,15 @@ pub struct StressForm {
     pub cones: Vec<ConeKind>,
 }
 
-/// Dissipation form `D(e) = min cᵀu s.t. G e + H u ∈ K` of a yield set.
+/// Dissipation form `D(e) = min dᵀe + cᵀu s.t. G e + H u ∈ K` of a yield set.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DissipationForm {
     /// Number of auxiliary variables `u` per stress point.
     pub n_aux: usize,
     /// Objective `c` on the auxiliaries (`n_aux` entries).
     pub objective: Vec<f64>,
+    /// Objective `d` on the strain rate itself (`NSYM` entries; often zero).
+    pub objective_e: Vec<f64>,
     /// `G`, `m × NSYM`, row-major.
     pub g: Vec<f64>,
     /// `H`, `m × n_aux`, row-major.
@@ -105,14 +107,15 @@ pub trait YieldCone<Dm: Dim>: Send + Sync {
     fn yield_function(&self, sigma: &[f64]) -> f64;
 }
 
-/// Stress `σ = −Gᵀ z` from the multipliers `z` (`m` entries) of a stress
+/// Stress `σ = d − Gᵀ z` from the multipliers `z` (`m` entries) of a stress
 /// point's dissipation rows, with Clarabel's sign convention
-/// (`P x + q + Aᵀ z = 0`, the rows entering as `A = −[G Ē, H]`).
+/// (`P x + q + Aᵀ z = 0`, the rows entering as `A = −[G Ē, H]` and the
+/// objective `dᵀ Ē v` on the velocities).
 ///
 /// `sigma` receives `NSYM` entries.
 pub fn stress_from_multipliers<Dm: Dim>(form: &DissipationForm, z: &[f64], sigma: &mut [f64]) {
     let nsym = Dm::NSYM;
-    sigma[..nsym].fill(0.0);
+    sigma[..nsym].copy_from_slice(&form.objective_e[..nsym]);
     for (r, zr) in z.iter().enumerate().take(form.rows()) {
         for (i, s) in sigma[..nsym].iter_mut().enumerate() {
             *s -= form.g[r * nsym + i] * zr;
@@ -274,7 +277,18 @@ mod tests {
         // primal optimum
         let s = rows(&form, n, e, u);
         assert!(min_margin(&form.cones, &s) > -1e-12 * scale);
-        let obj: f64 = form.objective.iter().zip(u).map(|(c, u)| c * u).sum();
+        let obj: f64 = form
+            .objective
+            .iter()
+            .zip(u)
+            .map(|(c, u)| c * u)
+            .sum::<f64>()
+            + form
+                .objective_e
+                .iter()
+                .zip(e)
+                .map(|(d, e)| d * e)
+                .sum::<f64>();
         assert_close(obj, dis, 1e-12);
         // support function
         let dot = |a: &[f64]| a.iter().zip(e).map(|(x, y)| x * y).sum::<f64>();
@@ -283,9 +297,9 @@ mod tests {
         }
         assert!(cone.yield_function(sig_max).abs() < 1e-12 * scale);
         assert_close(dot(sig_max), dis, 1e-12);
-        // dual: σ = −Gᵀz with mutually orthogonal G rows; the one row with
-        // G = 0 (the auxiliary's) from stationarity Hᵀz = c.
-        assert_eq!(form.n_aux, 1);
+        // dual: σ = d − Gᵀz with mutually orthogonal G rows; the one row
+        // with G = 0 (the auxiliary's, if any) from stationarity Hᵀz = c.
+        assert!(form.n_aux <= 1);
         let mut z = vec![0.0; m];
         let mut free = None;
         for r in 0..m {
@@ -294,14 +308,22 @@ mod tests {
             if gg == 0.0 {
                 free = Some(r);
             } else {
-                z[r] = -gr.iter().zip(sig_max).map(|(a, b)| a * b).sum::<f64>() / gg;
+                z[r] = gr
+                    .iter()
+                    .zip(sig_max)
+                    .zip(&form.objective_e)
+                    .map(|((a, b), d)| a * (d - b))
+                    .sum::<f64>()
+                    / gg;
             }
         }
-        let f = free.expect("a row with no strain-rate part");
-        let rest: f64 = (0..m).filter(|&r| r != f).map(|r| form.h[r] * z[r]).sum();
-        z[f] = (form.objective[0] - rest) / form.h[f];
-        let hz: f64 = (0..m).map(|r| form.h[r] * z[r]).sum();
-        assert_close(hz, form.objective[0], 1e-12);
+        if form.n_aux == 1 {
+            let f = free.expect("a row with no strain-rate part");
+            let rest: f64 = (0..m).filter(|&r| r != f).map(|r| form.h[r] * z[r]).sum();
+            z[f] = (form.objective[0] - rest) / form.h[f];
+            let hz: f64 = (0..m).map(|r| form.h[r] * z[r]).sum();
+            assert_close(hz, form.objective[0], 1e-12);
+        }
         // z ∈ K* (the dual of a zero cone is free; SOC and R+ are self-dual)
         let mut off = 0;
         for k in &form.cones {

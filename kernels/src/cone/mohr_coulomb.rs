@@ -12,9 +12,13 @@ use std::f64::consts::SQRT_2;
 /// `s = (2c cosφ − (σx+σy) sinφ, σx − σy, 2τ) ∈ SOC(3)`, i.e.
 /// `A = [[sinφ, sinφ, 0], [−1, 1, 0], [0, 0, −√2]]`, `b = (2c cosφ, 0, 0)`.
 ///
-/// Dissipation form (one auxiliary `t`): `D = c·cosφ·t` with
-/// `ε̇v − sinφ·t = 0` and `(t, ε̇x − ε̇y, γ̇xy) ∈ SOC(3)`, `γ̇xy = √2 e_2`.
-/// At φ = 0 this is Tresca: incompressibility and `D = c ‖(ε̇x − ε̇y, γ̇xy)‖`.
+/// Dissipation form: `D = c·cosφ·t` with `ε̇v = sinφ·t` and
+/// `(t, ε̇x − ε̇y, γ̇xy) ∈ SOC(3)`, `γ̇xy = √2 e_2`. For φ > 0 the auxiliary
+/// is eliminated — `(ε̇v, sinφ(ε̇x − ε̇y), sinφ γ̇xy) ∈ SOC(3)` with
+/// `D = c·cotφ·ε̇v` — one cone of three rows and no variable per stress
+/// point (the form with `t` and an equality row stalls Clarabel on
+/// granular flow; measured in issue notes). At φ = 0 it is Tresca:
+/// `ε̇v = 0` and `D = c ‖(ε̇x − ε̇y, γ̇xy)‖` with one auxiliary.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MohrCoulomb {
     /// Cohesion `c` (undrained strength `s_u` for Tresca), ≥ 0.
@@ -50,17 +54,32 @@ impl YieldCone<D2> for MohrCoulomb {
 
     fn dissipation_form(&self) -> DissipationForm {
         let (s, c) = self.friction_angle.sin_cos();
+        if s == 0.0 {
+            // Tresca: ε̇v = 0 and D = c·t, t ≥ ‖(ε̇x − ε̇y, γ̇xy)‖.
+            return DissipationForm {
+                n_aux: 1,
+                objective: vec![self.cohesion],
+                objective_e: vec![0.0; 3],
+                g: vec![
+                    1.0, 1.0, 0.0, // ε̇v = 0
+                    0.0, 0.0, 0.0, // t
+                    1.0, -1.0, 0.0, // ε̇x − ε̇y
+                    0.0, 0.0, SQRT_2, // γ̇xy
+                ],
+                h: vec![0.0, 1.0, 0.0, 0.0],
+                cones: vec![ConeKind::Zero(1), ConeKind::SecondOrder(3)],
+            };
+        }
+        // φ > 0: t = ε̇v / sinφ eliminated, no auxiliary:
+        // (ε̇v, sinφ(ε̇x − ε̇y), sinφ γ̇xy) ∈ SOC(3), D = c·cotφ·ε̇v.
+        let d = self.cohesion * c / s;
         DissipationForm {
-            n_aux: 1,
-            objective: vec![self.cohesion * c],
-            g: vec![
-                1.0, 1.0, 0.0, // ε̇v − sinφ t = 0
-                0.0, 0.0, 0.0, // t
-                1.0, -1.0, 0.0, // ε̇x − ε̇y
-                0.0, 0.0, SQRT_2, // γ̇xy
-            ],
-            h: vec![-s, 1.0, 0.0, 0.0],
-            cones: vec![ConeKind::Zero(1), ConeKind::SecondOrder(3)],
+            n_aux: 0,
+            objective: vec![],
+            objective_e: vec![d, d, 0.0],
+            g: vec![1.0, 1.0, 0.0, s, -s, 0.0, 0.0, 0.0, SQRT_2 * s],
+            h: vec![],
+            cones: vec![ConeKind::SecondOrder(3)],
         }
     }
 
