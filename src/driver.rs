@@ -745,7 +745,8 @@ pub fn run(
         }
     }
     if let Some(c) = &column {
-        summary["granular_column"] = c.summary(&state, acc.failure_angle);
+        summary["granular_column"] =
+            c.summary(&state, &meshed_particles(scene, &state), acc.failure_angle);
     }
     let bodies: Vec<_> = state
         .rigid
@@ -754,6 +755,7 @@ pub fn run(
         .map(|(r, f)| serde_json::json!({"name": r.name, "displacement": r.displacement, "force": f}))
         .collect();
     summary["rigid_bodies"] = bodies.into();
+    summary["bodies"] = body_summary(scene, &state);
     crate::output::write_json_atomic(&opts.out.join("summary.json"), &summary)?;
     // Wall-clock figures vary run to run: kept apart from summary.json.
     let t = serde_json::json!({
@@ -767,6 +769,44 @@ pub fn run(
     });
     crate::output::write_json_atomic(&opts.out.join("timings.json"), &t)?;
     Ok(summary)
+}
+
+/// Whether each particle belongs to a triangle of the state's mesh.
+fn meshed_particles(scene: &Scene, state: &State) -> Vec<bool> {
+    let p = &state.particles;
+    let ids: Vec<u64> = p.id.iter().map(|i| i.0).collect();
+    let exclude = |c: [f64; 2]| state.rigid.iter().any(|r| r.shape.contains(c));
+    let tris = crate::remesh::mesh(&ids, &p.pos, &state.spacing, 1, scene.mesh.alpha, &exclude);
+    let mut meshed = vec![false; p.len()];
+    for &id in tris.iter().flatten() {
+        meshed[id as usize] = true;
+    }
+    meshed
+}
+
+/// Per deformable body: particle count, centroid and bounding box.
+fn body_summary(scene: &Scene, state: &State) -> serde_json::Value {
+    let p = &state.particles;
+    let bodies: Vec<_> = scene
+        .bodies
+        .iter()
+        .enumerate()
+        .map(|(b, body)| {
+            let ids: Vec<usize> = (0..p.len()).filter(|&i| p.body[i] as usize == b).collect();
+            let n = ids.len().max(1) as f64;
+            let mut c = [0.0; 2];
+            let (mut lo, mut hi) = ([f64::MAX; 2], [f64::MIN; 2]);
+            for &i in &ids {
+                for k in 0..2 {
+                    c[k] += p.pos[i][k] / n;
+                    lo[k] = lo[k].min(p.pos[i][k]);
+                    hi[k] = hi[k].max(p.pos[i][k]);
+                }
+            }
+            serde_json::json!({"name": body.name, "particles": ids.len(), "centroid": c, "min": lo, "max": hi})
+        })
+        .collect();
+    bodies.into()
 }
 
 /// Headline numbers of a granular column collapse (Lube et al. 2005).
@@ -830,9 +870,16 @@ impl ColumnReport {
         (xb < f64::MAX && run > 0.0).then(|| (self.h0 / run).atan().to_degrees())
     }
 
-    fn summary(&self, state: &State, failure_angle: Option<f64>) -> serde_json::Value {
+    /// Runout and height are read off the particles that belong to the
+    /// final mesh; isolated particles thrown ahead of the front do not count.
+    fn summary(
+        &self,
+        state: &State,
+        meshed: &[bool],
+        failure_angle: Option<f64>,
+    ) -> serde_json::Value {
         let p = &state.particles;
-        let ids = (0..p.len()).filter(|&i| p.body[i] == self.body);
+        let ids = (0..p.len()).filter(|&i| p.body[i] == self.body && meshed[i]);
         let runout = ids.clone().map(|i| p.pos[i][0]).fold(f64::MIN, f64::max) - self.x0;
         let height = ids.map(|i| p.pos[i][1]).fold(f64::MIN, f64::max) - self.y0;
         let a = self.h0 / self.l0;
