@@ -4,6 +4,10 @@
 //! `pfem-bench footing [--out DIR]`: error of the Tresca footing's N_c
 //! against 2 + π versus wall time, for T3 and T6 elements on uniform and
 //! graded clouds at several resolutions.
+//!
+//! `pfem-bench solvers [--out DIR]`: Clarabel's QDLDL against faer's sparse
+//! LDLᵀ on the same footing programs (uniform clouds), solve time against
+//! problem size.
 
 use clap::Parser;
 use pfem::config::{ElementKind, Refinement, Scene};
@@ -40,14 +44,15 @@ struct Case {
 
 fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
-    if cli.which != "footing" {
-        eprintln!(
-            "error: unknown benchmark '{}'; available: footing",
-            cli.which
-        );
-        return std::process::ExitCode::from(2);
-    }
-    match footing(&cli) {
+    let result = match cli.which.as_str() {
+        "footing" => footing(&cli),
+        "solvers" => solvers(&cli),
+        other => {
+            eprintln!("error: unknown benchmark '{other}'; available: footing, solvers");
+            return std::process::ExitCode::from(2);
+        }
+    };
+    match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e}");
@@ -184,5 +189,86 @@ fn footing(cli: &Cli) -> Result<(), pfem::Error> {
         true,
     )?;
     println!("wrote {} and {}", csv_path.display(), png.display());
+    Ok(())
+}
+
+fn solvers(cli: &Cli) -> Result<(), pfem::Error> {
+    use pfem::config::LinearSolver;
+    use pfem::driver::{prepare, State};
+    let base = Scene::load(&cli.scene)?;
+    let sizes: &[f64] = if cli.full {
+        &[0.2, 0.1, 0.07, 0.05]
+    } else {
+        &[0.2, 0.1, 0.07]
+    };
+    std::fs::create_dir_all(&cli.out).map_err(|e| pfem::Error::Io {
+        path: cli.out.clone(),
+        source: e,
+    })?;
+    let mut table = String::from(
+        "| h | elements | unknowns | rows | solver | iterations | solve s | N_c |\n|---|---|---|---|---|---|---|---|\n",
+    );
+    let mut series = vec![
+        Series2 {
+            name: "qdldl".into(),
+            points: vec![],
+        },
+        Series2 {
+            name: "faer".into(),
+            points: vec![],
+        },
+    ];
+    for &h in sizes {
+        let mut s = base.clone();
+        s.bodies[0].spacing = h;
+        s.bodies[0].refine.clear();
+        let state = State::new(&s);
+        let prep = prepare(&s, &state, 1, s.time.dt);
+        for (k, ls) in [LinearSolver::Qdldl, LinearSolver::Faer]
+            .into_iter()
+            .enumerate()
+        {
+            s.solver.linear_solver = ls;
+            let sol =
+                pfem::solve::solve(&prep.program, &s.solver).map_err(|e| pfem::Error::Solve {
+                    step: 1,
+                    time: 0.0,
+                    source: e,
+                })?;
+            let _ = writeln!(
+                table,
+                "| {h} | {} | {} | {} | {:?} | {} | {:.2} | {:.4} |",
+                prep.elements.len(),
+                prep.program.n(),
+                prep.program.m(),
+                ls,
+                sol.iterations,
+                sol.seconds,
+                sol.objective
+            );
+            series[k]
+                .points
+                .push((prep.program.n() as f64, sol.seconds));
+            eprint!(".");
+        }
+    }
+    eprintln!();
+    println!("{table}");
+    let png = cli.out.join("solvers.png");
+    line_chart(
+        &png,
+        "Clarabel linear solvers on the footing program",
+        "unknowns",
+        "solve time [s]",
+        &series,
+        true,
+        true,
+    )?;
+    let md = cli.out.join("solvers.md");
+    std::fs::write(&md, &table).map_err(|e| pfem::Error::Io {
+        path: md.clone(),
+        source: e,
+    })?;
+    println!("wrote {} and {}", md.display(), png.display());
     Ok(())
 }
