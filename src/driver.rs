@@ -44,6 +44,9 @@ pub struct State {
     pub time: f64,
     /// Steps done.
     pub step: usize,
+    /// Mean stress at each particle at the end of the last step (tension
+    /// positive): the lagged pressure of non-associated materials.
+    pub pressure: Vec<f64>,
     /// Nominal spacing of each particle (its body's spacing function at its
     /// initial position): the yardstick of the step-size control.
     pub spacing: Vec<f64>,
@@ -62,6 +65,7 @@ impl State {
             })
             .collect();
         State {
+            pressure: vec![0.0; particles.len()],
             spacing,
             particles,
             rigid: scene.rigid_bodies.iter().map(Rigid::new).collect(),
@@ -138,7 +142,7 @@ pub fn material_forms(scene: &Scene) -> Vec<MaterialForm> {
 
 /// Partition, remesh, assemble and gather the program of the current state
 /// for a step of length `dt`.
-pub fn prepare(scene: &Scene, state: &State, parts: usize, dt: f64) -> Prepared {
+pub fn prepare(scene: &Scene, state: &State, parts: usize, dt: f64, pressure: &[f64]) -> Prepared {
     let t0 = Instant::now();
     let p = &state.particles;
     let ids: Vec<u64> = p.id.iter().map(|i| i.0).collect();
@@ -172,7 +176,7 @@ pub fn prepare(scene: &Scene, state: &State, parts: usize, dt: f64) -> Prepared 
         .collect();
     let mut assemblies: Vec<PartAssembly> = part_elems
         .par_iter()
-        .map(|e| assemble_elements(e, &forms, &params))
+        .map(|e| assemble_elements(e, &forms, &params, &|id| pressure[id as usize]))
         .collect();
 
     let mut triangles: Vec<[u64; 3]> = part_tris.into_iter().flatten().collect();
@@ -286,6 +290,12 @@ pub struct StepResult {
     pub objective: f64,
     /// Kinetic energy of the new velocities with the lumped mass, `½ vᵀMv`.
     pub kinetic_energy: f64,
+    /// Mean stress at each particle (see [`particle_pressure`]).
+    pub pressure: Vec<f64>,
+    /// Solves of the pressure iteration (1 without non-associated materials).
+    pub pressure_iterations: u32,
+    /// Stress at each particle (see [`particle_stress`]).
+    pub particle_stress: Vec<[f64; 3]>,
 }
 
 /// Reads velocities, stresses, dissipation and body forces from a solution.
@@ -361,6 +371,9 @@ pub fn extract(
         iterations: sol.iterations,
         objective: sol.objective,
         kinetic_energy,
+        pressure: Vec::new(),
+        pressure_iterations: 1,
+        particle_stress: Vec::new(),
     }
 }
 
@@ -398,6 +411,7 @@ pub fn update(scene: &Scene, state: &mut State, prep: &Prepared, res: &StepResul
     for r in &mut state.rigid {
         r.advance(dt);
     }
+    state.pressure.clone_from(&res.pressure);
     state.time += dt;
     state.step += 1;
 }
@@ -497,17 +511,44 @@ pub struct Solved {
 pub fn solve_step(scene: &Scene, state: &State, parts: usize) -> Result<Solved, Error> {
     let mut dt = scene.time.dt;
     let mut retries = 0;
+    let lagged = material_forms(scene)
+        .iter()
+        .any(|m| m.pressure_dependent.is_some());
     loop {
-        let mut prep = prepare(scene, state, parts, dt);
-        if prep.elements.is_empty() {
-            return Err(Error::Mesh {
-                step: state.step + 1,
-                message: "the mesh has no elements".into(),
-            });
+        let mut pressure = state.pressure.clone();
+        let mut outcome;
+        let mut prep;
+        let mut iteration = 0;
+        // Pressure iteration (non-associated materials only): re-solve with
+        // the new mean stress until it changes by less than 1 %.
+        loop {
+            prep = prepare(scene, state, parts, dt, &pressure);
+            if prep.elements.is_empty() {
+                return Err(Error::Mesh {
+                    step: state.step + 1,
+                    message: "the mesh has no elements".into(),
+                });
+            }
+            let t = Instant::now();
+            outcome = solve(&prep.program, &scene.solver)
+                .map(|sol| extract(scene, state, &prep, &sol, dt));
+            prep.timings.solve += t.elapsed().as_secs_f64();
+            iteration += 1;
+            let Ok(res) = &outcome else { break };
+            if !lagged {
+                break;
+            }
+            let next = particle_pressure(scene, &prep, res);
+            let scale = next.iter().fold(0.0f64, |m, p| m.max(p.abs())).max(1e-300);
+            let change = next
+                .iter()
+                .zip(&pressure)
+                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            pressure = next;
+            if change <= 0.01 * scale || iteration >= MAX_PRESSURE_ITERATIONS {
+                break;
+            }
         }
-        let t = Instant::now();
-        let outcome = solve(&prep.program, &scene.solver);
-        prep.timings.solve = t.elapsed().as_secs_f64();
         let can_retry = retries < scene.time.max_retries;
         match outcome {
             Err(e) if !can_retry => {
@@ -518,8 +559,14 @@ pub fn solve_step(scene: &Scene, state: &State, parts: usize) -> Result<Solved, 
                 })
             }
             Err(_) => {}
-            Ok(sol) => {
-                let res = extract(scene, state, &prep, &sol, dt);
+            Ok(mut res) => {
+                res.particle_stress = particle_stress(scene, &prep, &res);
+                res.pressure = if lagged {
+                    pressure
+                } else {
+                    particle_pressure(scene, &prep, &res)
+                };
+                res.pressure_iterations = iteration;
                 let crossing = max_crossing(state, &prep, &res, dt);
                 if scene.mode == Mode::QuasiStatic
                     || crossing <= scene.time.max_crossing
@@ -537,6 +584,50 @@ pub fn solve_step(scene: &Scene, state: &State, parts: usize) -> Result<Solved, 
         retries += 1;
         dt *= 0.5;
     }
+}
+
+/// Most solves per step of the pressure iteration.
+pub const MAX_PRESSURE_ITERATIONS: u32 = 6;
+
+/// Stress `(σx, σy, τxy)` at each particle: the mean over the stress points
+/// it carries (T6: element vertices; T3: the element's one point); zero for
+/// particles in no element.
+pub fn particle_stress(scene: &Scene, prep: &Prepared, res: &StepResult) -> Vec<[f64; 3]> {
+    let n = prep.h.len();
+    let points = if scene.mesh.element == ElementKind::T6 {
+        3
+    } else {
+        1
+    };
+    let mut sum = vec![[0.0; 3]; n];
+    let mut cnt = vec![0.0; n];
+    for (ei, e) in prep.elements.iter().enumerate() {
+        for (k, &id) in e.key.iter().enumerate() {
+            let s = res.stress[ei * points + if points == 3 { k } else { 0 }];
+            for c in 0..3 {
+                sum[id as usize][c] += s[c];
+            }
+            cnt[id as usize] += 1.0;
+        }
+    }
+    sum.iter()
+        .zip(&cnt)
+        .map(|(s, &c)| {
+            if c > 0.0 {
+                [s[0] / c, s[1] / c, s[2] / c]
+            } else {
+                [0.0; 3]
+            }
+        })
+        .collect()
+}
+
+/// Mean in-plane stress `(σx + σy)/2` (tension positive) at each particle.
+pub fn particle_pressure(scene: &Scene, prep: &Prepared, res: &StepResult) -> Vec<f64> {
+    particle_stress(scene, prep, res)
+        .iter()
+        .map(|s| 0.5 * (s[0] + s[1]))
+        .collect()
 }
 
 /// Largest move of a meshed particle in one step, in units of its nominal spacing.
@@ -933,34 +1024,7 @@ fn write_step_vtu(
         .iter()
         .flat_map(|v| [v[0], v[1], 0.0])
         .collect();
-    // Vertex stress: mean over the stress points at each particle.
-    let points = if scene.mesh.element == ElementKind::T6 {
-        3
-    } else {
-        1
-    };
-    let mut sum = vec![[0.0; 3]; p.len()];
-    let mut cnt = vec![0.0; p.len()];
-    for (ei, e) in prep.elements.iter().enumerate() {
-        for (k, &id) in e.key.iter().enumerate() {
-            let s = res.stress[ei * points + if points == 3 { k } else { 0 }];
-            for c in 0..3 {
-                sum[id as usize][c] += s[c];
-            }
-            cnt[id as usize] += 1.0;
-        }
-    }
-    let stress: Vec<f64> = sum
-        .iter()
-        .zip(&cnt)
-        .flat_map(|(s, &n)| {
-            if n > 0.0 {
-                [s[0] / n, s[1] / n, s[2] / n]
-            } else {
-                [0.0; 3]
-            }
-        })
-        .collect();
+    let stress: Vec<f64> = res.particle_stress.iter().flatten().copied().collect();
     let pressure: Vec<f64> = stress.chunks(3).map(|s| -0.5 * (s[0] + s[1])).collect();
     let body: Vec<f64> = p.body.iter().map(|&b| b as f64).collect();
     let diss: Vec<f64> = prep

@@ -107,7 +107,7 @@ fn run(
 fn check(path: PathBuf) -> Result<(), pfem::Error> {
     let scene = Scene::load(&path)?;
     let state = State::new(&scene);
-    let prep = driver::prepare(&scene, &state, 1, scene.time.dt);
+    let prep = driver::prepare(&scene, &state, 1, scene.time.dt, &state.pressure);
     let p = &prep.program;
     println!("scene       {} ({})", scene.name, path.display());
     println!(

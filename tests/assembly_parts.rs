@@ -15,14 +15,14 @@ fn scene() -> Scene {
 fn program_from_three_parts_is_byte_identical_to_one_part() {
     let s = scene();
     let state = State::new(&s);
-    let one = prepare(&s, &state, 1, s.time.dt);
+    let one = prepare(&s, &state, 1, s.time.dt, &state.pressure);
     assert!(
         one.program.n() > 1000,
         "a real problem: {} unknowns",
         one.program.n()
     );
     for parts in [2, 3, 7] {
-        let many = prepare(&s, &state, parts, s.time.dt);
+        let many = prepare(&s, &state, parts, s.time.dt, &state.pressure);
         assert_eq!(
             one.triangles, many.triangles,
             "mesh differs for P = {parts}"
@@ -38,8 +38,16 @@ fn program_from_three_parts_is_byte_identical_to_one_part() {
 fn solution_from_three_parts_is_byte_identical_to_one_part() {
     let s = scene();
     let state = State::new(&s);
-    let a = solve(&prepare(&s, &state, 1, s.time.dt).program, &s.solver).unwrap();
-    let b = solve(&prepare(&s, &state, 3, s.time.dt).program, &s.solver).unwrap();
+    let a = solve(
+        &prepare(&s, &state, 1, s.time.dt, &state.pressure).program,
+        &s.solver,
+    )
+    .unwrap();
+    let b = solve(
+        &prepare(&s, &state, 3, s.time.dt, &state.pressure).program,
+        &s.solver,
+    )
+    .unwrap();
     let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
     assert_eq!(bits(&a.x), bits(&b.x));
     assert_eq!(bits(&a.z), bits(&b.z));

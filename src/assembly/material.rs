@@ -1,6 +1,6 @@
 //! Materials as the assembly sees them: a dissipation form and a density.
 
-use crate::config::{Material, Model};
+use crate::config::{Material, Model, NonAssociated};
 use pfem_kernels::{DissipationForm, DruckerPrager, MohrCoulomb, YieldCone, D2};
 
 /// What the assembly needs of a material.
@@ -10,6 +10,10 @@ pub struct MaterialForm {
     pub dissipation: DissipationForm,
     /// Density ρ.
     pub density: f64,
+    /// `Some((c, φ))` for non-associated flow by pressure iteration: the
+    /// dissipation form is Tresca's and each stress point's strength is
+    /// `k = max(0, c·cosφ − p·sinφ)`, `p` the lagged mean stress.
+    pub pressure_dependent: Option<(f64, f64)>,
 }
 
 /// Davis's reduction for non-associated flow (dilation angle ψ < φ):
@@ -44,10 +48,25 @@ pub fn yield_cone(m: &Material) -> Box<dyn YieldCone<D2>> {
 impl MaterialForm {
     /// The assembly's view of a material.
     pub fn new(m: &Material) -> Self {
+        if m.nonassociated == NonAssociated::PressureIteration {
+            return Self {
+                dissipation: MohrCoulomb::tresca(1.0).dissipation_form(),
+                density: m.density,
+                pressure_dependent: Some((m.cohesion, m.friction_angle.to_radians())),
+            };
+        }
         Self {
             dissipation: yield_cone(m).dissipation_form(),
             density: m.density,
+            pressure_dependent: None,
         }
+    }
+
+    /// Strength `k` at a stress point with lagged mean stress `p` (tension
+    /// positive), for pressure-dependent materials.
+    pub fn strength(&self, p: f64) -> Option<f64> {
+        self.pressure_dependent
+            .map(|(c, phi)| (c * phi.cos() - p * phi.sin()).max(0.0))
     }
 }
 

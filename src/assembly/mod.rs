@@ -146,10 +146,14 @@ pub struct StepParams {
 /// Assembles the elements of one part.
 ///
 /// `materials[body]` gives each body's dissipation form and density.
+///
+/// `pressure(id)` is the lagged mean stress at particle `id`, read by
+/// pressure-dependent (non-associated) materials only.
 pub fn assemble_elements(
     elements: &[Element],
     materials: &[MaterialForm],
     params: &StepParams,
+    pressure: &(dyn Fn(u64) -> f64 + Sync),
 ) -> PartAssembly {
     let mut out = PartAssembly::default();
     let mut ops = [0.0; OPS_LEN];
@@ -160,7 +164,23 @@ pub fn assemble_elements(
         let cols = 2 * nodes;
         for k in 0..points {
             let ebar = &ops[k * 3 * cols..(k + 1) * 3 * cols];
-            assemble_point(&mut out, e, k as u8, ebar, cols, &form.dissipation);
+            // Pressure-dependent strength: the stress point's vertex (T6)
+            // or the element's mean (T3) lagged pressure.
+            let p = if points == 1 {
+                e.key.iter().map(|&i| pressure(i)).sum::<f64>() / 3.0
+            } else {
+                pressure(e.key[k])
+            };
+            let strength = form.strength(p);
+            assemble_point(
+                &mut out,
+                e,
+                k as u8,
+                ebar,
+                cols,
+                &form.dissipation,
+                strength,
+            );
         }
         lumped_terms(&mut out, e, nodes, area, form.density, params);
     }
@@ -202,6 +222,7 @@ fn assemble_point(
     ebar: &[f64],
     cols: usize,
     form: &pfem_kernels::DissipationForm,
+    strength: Option<f64>,
 ) {
     let nsym = 3;
     let mut row0 = 0;
@@ -251,7 +272,7 @@ fn assemble_point(
         out.cols.push(ColTerm {
             col: ColKey::Aux(e.key, point, a as u8),
             source: Source::Element(e.key),
-            q: form.objective[a],
+            q: strength.map_or(form.objective[a], |k| k * form.objective[a]),
             p: 0.0,
         });
     }

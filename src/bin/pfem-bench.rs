@@ -223,7 +223,7 @@ fn solvers(cli: &Cli) -> Result<(), pfem::Error> {
         s.bodies[0].spacing = h;
         s.bodies[0].refine.clear();
         let state = State::new(&s);
-        let prep = prepare(&s, &state, 1, s.time.dt);
+        let prep = prepare(&s, &state, 1, s.time.dt, &state.pressure);
         for (k, ls) in [LinearSolver::Qdldl, LinearSolver::Faer]
             .into_iter()
             .enumerate()

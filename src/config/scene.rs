@@ -193,9 +193,26 @@ pub struct Material {
     /// Dilation angle ψ in degrees (0 ≤ ψ ≤ φ); defaults to φ (associated flow).
     #[serde(default)]
     pub dilation_angle: Option<f64>,
+    /// How a dilation angle ψ < φ is handled.
+    #[serde(default)]
+    pub nonassociated: NonAssociated,
     /// Density ρ in kg/m³ (≥ 0; > 0 in dynamic mode).
     #[serde(default)]
     pub density: f64,
+}
+
+/// Treatment of non-associated flow (ψ < φ).
+#[derive(Debug, Clone, Copy, Deserialize, Serialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum NonAssociated {
+    /// Davis's reduction: associated flow with reduced (c*, φ*).
+    #[default]
+    Davis,
+    /// ψ = 0 only: incompressible flow with the pressure-dependent strength
+    /// `k = c·cosφ − p·sinφ`, `p` the mean stress of the previous iterate
+    /// (Krabbenhoft et al.): each step is solved as a Tresca problem and
+    /// re-solved with the updated pressure until it changes by < 1 %.
+    PressureIteration,
 }
 
 /// A point `[x, y]`.

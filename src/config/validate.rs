@@ -261,6 +261,14 @@ impl<'a> Checker<'a> {
                 "use a dilation angle between 0 and the friction angle, or omit it (ψ = φ)",
             );
         }
+        if m.nonassociated == crate::config::NonAssociated::PressureIteration {
+            self.require(
+                m.dilation_angle == Some(0.0) && phi > 0.0,
+                &format!("{at}.nonassociated"),
+                || "nonassociated = \"pressure-iteration\" needs friction_angle > 0 and dilation_angle = 0".into(),
+                "set dilation_angle = 0.0, or use nonassociated = \"davis\"",
+            );
+        }
         self.require(
             non_negative(rho),
             &format!("{at}.density"),

@@ -135,7 +135,7 @@ pub fn detect(nodes: &[BoundaryNode], bodies: &[Rigid], dt: f64) -> Vec<Contact>
                 continue;
             }
             let normal = if pr.at_vertex && pr.distance.abs() < 0.05 * n.h {
-                [-n.normal[0], -n.normal[1]]
+                corner_normal(&b.shape, pr.closest, [-n.normal[0], -n.normal[1]])
             } else {
                 pr.normal
             };
@@ -151,6 +151,33 @@ pub fn detect(nodes: &[BoundaryNode], bodies: &[Rigid], dt: f64) -> Vec<Contact>
     }
     out.sort_by(|a, b| (a.node, a.body).cmp(&(b.node, b.body)));
     out
+}
+
+/// Contact normal at a body corner: the reversed soil normal `d`, clipped
+/// into the corner's normal cone (between the outward normals of its two
+/// faces), so a node sitting on a wall's foot is pushed only across the wall.
+fn corner_normal(shape: &Shape, corner: [f64; 2], d: [f64; 2]) -> [f64; 2] {
+    let v = shape.vertices();
+    let n = v.len();
+    let Some(j) = (0..n).find(|&j| v[j] == corner) else {
+        return d;
+    };
+    let face = |a: [f64; 2], b: [f64; 2]| {
+        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+        let l = dx.hypot(dy);
+        [dy / l, -dx / l]
+    };
+    let n1 = face(v[(j + n - 1) % n], v[j]);
+    let n2 = face(v[j], v[(j + 1) % n]);
+    let cross = |a: [f64; 2], b: [f64; 2]| a[0] * b[1] - a[1] * b[0];
+    let dot = |a: [f64; 2], b: [f64; 2]| a[0] * b[0] + a[1] * b[1];
+    if cross(n1, d) >= 0.0 && cross(d, n2) >= 0.0 {
+        d
+    } else if dot(n1, d) >= dot(n2, d) {
+        n1
+    } else {
+        n2
+    }
 }
 
 /// The contact law of an interface at one contact.

@@ -1,0 +1,420 @@
+//! Checkpoint and `--resume`: a run killed with SIGKILL and resumed from its
+//! latest checkpoint writes exactly what an uninterrupted run writes
+//! (summary.json, every VTK file and series.pvd byte for byte; history.csv
+//! except the wall-clock timing columns).
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+const SCENE: &str = "tests/scenes/column_tiny.toml";
+/// `steps` of the scene file.
+const SCENE_STEPS: usize = 40;
+/// `output.checkpoint_every` of the scene file.
+const CHECKPOINT_EVERY: usize = 10;
+/// Wall-clock columns of history.csv: the only ones allowed to differ.
+const TIMING_COLUMNS: [&str; 4] = ["t_mesh", "t_assemble", "t_solve", "t_output"];
+
+fn pfem() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_pfem"))
+}
+
+/// A fresh, empty directory for one test (removed first if left over).
+fn fresh_dir(name: &str) -> PathBuf {
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join("resume")
+        .join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// The tiny column with `steps` steps: the scene file itself for its own
+/// step count, otherwise a copy written next to the outputs.
+fn scene_with_steps(steps: usize, dir: &Path) -> PathBuf {
+    if steps == SCENE_STEPS {
+        return PathBuf::from(SCENE);
+    }
+    let text = std::fs::read_to_string(SCENE).unwrap();
+    let from = format!("steps = {SCENE_STEPS}\n");
+    assert!(text.contains(&from), "{SCENE} has no `{}`", from.trim());
+    let path = dir.join(format!("column_tiny_{steps}.toml"));
+    std::fs::write(&path, text.replace(&from, &format!("steps = {steps}\n"))).unwrap();
+    path
+}
+
+fn run_to_end(scene: &Path, out: &Path, extra: &[&str]) {
+    let o = pfem()
+        .arg("run")
+        .arg(scene)
+        .arg("--out")
+        .arg(out)
+        .arg("--quiet")
+        .args(extra)
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "pfem run {} --out {}: {:?}\n{}",
+        scene.display(),
+        out.display(),
+        o.status,
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+fn resume(scene: &Path, dir: &Path) {
+    let o = pfem()
+        .arg("run")
+        .arg(scene)
+        .arg("--resume")
+        .arg(dir)
+        .arg("--quiet")
+        .output()
+        .unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "pfem run {} --resume {}: {:?}\n{}",
+        scene.display(),
+        dir.display(),
+        o.status,
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+/// Complete data rows of a history.csv (a row being written is not counted).
+fn history_rows(path: &Path) -> usize {
+    match std::fs::read(path) {
+        Ok(b) => b.iter().filter(|&&c| c == b'\n').count().saturating_sub(1),
+        Err(_) => 0,
+    }
+}
+
+/// How a run into `out` was stopped.
+enum Killed {
+    /// SIGKILL after `rows` complete history rows.
+    At { rows: usize },
+    /// The run ended on its own before the kill condition.
+    Finished,
+}
+
+/// Starts a run into `out`, waits until a checkpoint exists and history.csv
+/// has at least `min_rows` complete rows, then kills it with SIGKILL.
+fn run_and_kill(scene: &Path, out: &Path, min_rows: usize) -> Killed {
+    let mut child = pfem()
+        .arg("run")
+        .arg(scene)
+        .arg("--out")
+        .arg(out)
+        .arg("--quiet")
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let ckpt = out.join("checkpoint.json");
+    let hist = out.join("history.csv");
+    let start = Instant::now();
+    loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            assert!(status.success(), "the run to be killed failed: {status:?}");
+            return Killed::Finished;
+        }
+        if ckpt.exists() && history_rows(&hist) >= min_rows {
+            break;
+        }
+        assert!(
+            start.elapsed() < Duration::from_secs(300),
+            "no checkpoint in {} after 300 s",
+            out.display()
+        );
+        std::thread::sleep(Duration::from_millis(1));
+    }
+    child.kill().unwrap(); // SIGKILL on Unix
+    let status = child.wait().unwrap();
+    if status.success() {
+        // It exited between the poll and the kill.
+        return Killed::Finished;
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::process::ExitStatusExt;
+        assert_eq!(status.signal(), Some(9), "not ended by SIGKILL: {status:?}");
+    }
+    Killed::At {
+        rows: history_rows(&hist),
+    }
+}
+
+/// Splits a history.csv into its header and rows of fields.
+fn read_history(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut lines = text.lines();
+    let header: Vec<String> = lines
+        .next()
+        .unwrap_or_default()
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    let rows = lines
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect();
+    (header, rows)
+}
+
+/// history.csv of `a` and `b` are identical except the timing columns:
+/// same header, same rows, every other column equal as a string.
+fn assert_history_equal(a: &Path, b: &Path) {
+    let (ha, ra) = read_history(&a.join("history.csv"));
+    let (hb, rb) = read_history(&b.join("history.csv"));
+    assert_eq!(ha, hb, "history.csv headers differ");
+    for c in TIMING_COLUMNS {
+        assert!(ha.iter().any(|h| h == c), "history.csv has no column {c}");
+    }
+    assert_eq!(
+        ha[pfem::driver::HISTORY_TIMING_COLUMNS].to_vec(),
+        TIMING_COLUMNS.to_vec(),
+        "HISTORY_TIMING_COLUMNS does not name the timing columns"
+    );
+    assert_eq!(ra.len(), rb.len(), "history.csv row counts differ");
+    for (i, (x, y)) in ra.iter().zip(&rb).enumerate() {
+        assert_eq!(x.len(), ha.len(), "{}: row {} width", a.display(), i + 1);
+        assert_eq!(y.len(), ha.len(), "{}: row {} width", b.display(), i + 1);
+        for (k, name) in ha.iter().enumerate() {
+            if TIMING_COLUMNS.contains(&name.as_str()) {
+                continue;
+            }
+            assert_eq!(
+                x[k],
+                y[k],
+                "history.csv row {} (step {}), column {name}: {} has {}, {} has {}",
+                i + 1,
+                x[0],
+                a.display(),
+                x[k],
+                b.display(),
+                y[k]
+            );
+        }
+    }
+}
+
+/// The first leaf where two JSON values differ, as `path: a vs b`.
+fn first_json_difference(a: &serde_json::Value, b: &serde_json::Value, at: &str) -> Option<String> {
+    use serde_json::Value;
+    match (a, b) {
+        (Value::Object(x), Value::Object(y)) => {
+            let mut keys: Vec<&String> = x.keys().chain(y.keys()).collect();
+            keys.sort();
+            keys.dedup();
+            keys.into_iter().find_map(|k| match (x.get(k), y.get(k)) {
+                (Some(p), Some(q)) => first_json_difference(p, q, &format!("{at}.{k}")),
+                (p, q) => Some(format!("{at}.{k}: {p:?} vs {q:?}")),
+            })
+        }
+        (Value::Array(x), Value::Array(y)) if x.len() == y.len() => x
+            .iter()
+            .zip(y)
+            .enumerate()
+            .find_map(|(i, (p, q))| first_json_difference(p, q, &format!("{at}[{i}]"))),
+        _ => (a != b).then(|| format!("{at}: {a} vs {b}")),
+    }
+}
+
+fn assert_summary_equal(a: &Path, b: &Path) {
+    let sa = std::fs::read(a.join("summary.json")).unwrap();
+    let sb = std::fs::read(b.join("summary.json")).unwrap();
+    if sa != sb {
+        let va: serde_json::Value = serde_json::from_slice(&sa).unwrap();
+        let vb: serde_json::Value = serde_json::from_slice(&sb).unwrap();
+        panic!(
+            "summary.json of {} and {} differ; first at {}",
+            a.display(),
+            b.display(),
+            first_json_difference(&va, &vb, "").unwrap_or_else(|| "formatting only".into())
+        );
+    }
+}
+
+/// The `*.vtu` file names of a directory, sorted.
+fn vtu_files(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".vtu"))
+        .collect();
+    v.sort();
+    v
+}
+
+fn assert_same_bytes(a: &Path, b: &Path) {
+    let x = std::fs::read(a).unwrap_or_else(|e| panic!("{}: {e}", a.display()));
+    let y = std::fs::read(b).unwrap_or_else(|e| panic!("{}: {e}", b.display()));
+    if x != y {
+        let at = x
+            .iter()
+            .zip(&y)
+            .position(|(p, q)| p != q)
+            .unwrap_or(x.len().min(y.len()));
+        panic!(
+            "{} and {} differ ({} vs {} bytes, first difference at byte {at})",
+            a.display(),
+            b.display(),
+            x.len(),
+            y.len()
+        );
+    }
+}
+
+/// Everything a run writes, except timings.json and the wall-clock columns,
+/// is the same in `a` and `b`.
+fn assert_same_outputs(a: &Path, b: &Path, steps: usize) {
+    assert_summary_equal(a, b);
+    let files = vtu_files(a);
+    let last = format!("particles_{steps:05}.vtu");
+    assert!(files.contains(&last), "{} has no {last}", a.display());
+    assert_eq!(files, vtu_files(b), "VTK file sets differ");
+    for f in &files {
+        assert_same_bytes(&a.join(f), &b.join(f));
+    }
+    assert_same_bytes(&a.join("series.pvd"), &b.join("series.pvd"));
+    assert_history_equal(a, b);
+    assert_eq!(history_rows(&b.join("history.csv")), steps);
+}
+
+/// Kills a run once history.csv has `rows_past_checkpoint(steps)` rows
+/// (with a checkpoint present), resumes it and compares with an
+/// uninterrupted run. When the run finishes before it can be killed, the
+/// whole check is repeated on a longer run.
+fn kill_resume_compare(name: &str, min_rows: impl Fn(usize) -> usize) {
+    let dir = fresh_dir(name);
+    for steps in [SCENE_STEPS, 4 * SCENE_STEPS, 16 * SCENE_STEPS] {
+        let scene = scene_with_steps(steps, &dir);
+        let b = dir.join(format!("b_{steps}"));
+        let t = Instant::now();
+        let rows = match run_and_kill(&scene, &b, min_rows(steps)) {
+            Killed::At { rows } => rows,
+            Killed::Finished => {
+                eprintln!("{name}: {steps} steps finished before the kill; trying a longer run");
+                continue;
+            }
+        };
+        eprintln!(
+            "{name}: killed after {rows} of {steps} rows ({:.2} s)",
+            t.elapsed().as_secs_f64()
+        );
+        assert!(
+            rows < steps,
+            "killed after the last row ({rows} of {steps})"
+        );
+        assert!(
+            !b.join("summary.json").exists(),
+            "a killed run wrote summary.json"
+        );
+        let ck: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(b.join("checkpoint.json")).unwrap()).unwrap();
+        let ck_step = ck["state"]["step"].as_u64().unwrap() as usize;
+        assert!(ck_step > 0 && ck_step % CHECKPOINT_EVERY == 0 && ck_step <= rows);
+
+        let t = Instant::now();
+        resume(&scene, &b);
+        eprintln!(
+            "{name}: resumed from step {ck_step} in {:.2} s",
+            t.elapsed().as_secs_f64()
+        );
+        let a = dir.join(format!("a_{steps}"));
+        let t = Instant::now();
+        run_to_end(&scene, &a, &[]);
+        eprintln!(
+            "{name}: uninterrupted run in {:.2} s",
+            t.elapsed().as_secs_f64()
+        );
+        assert_same_outputs(&a, &b, steps);
+        return;
+    }
+    panic!("{name}: every run finished before it could be killed");
+}
+
+/// Killed right after its first checkpoint: the resumed run redoes nothing.
+#[test]
+fn killed_after_first_checkpoint_resumes_to_identical_output() {
+    kill_resume_compare("first_checkpoint", |_| CHECKPOINT_EVERY);
+}
+
+/// Killed half-way between two checkpoints (after rows past the second
+/// checkpoint were written): the resumed run drops those rows and redoes
+/// the steps.
+#[test]
+fn killed_between_checkpoints_resumes_to_identical_output() {
+    kill_resume_compare("between_checkpoints", |steps| {
+        (2 * CHECKPOINT_EVERY + CHECKPOINT_EVERY / 2).min(steps - 1)
+    });
+}
+
+/// A finished run keeps its last checkpoint: resuming it redoes the steps
+/// after that checkpoint and writes the same files again.
+#[test]
+fn resuming_a_finished_run_rewrites_identical_output() {
+    let dir = fresh_dir("finished");
+    let scene = PathBuf::from(SCENE);
+    let a = dir.join("a");
+    let b = dir.join("b");
+    run_to_end(&scene, &a, &[]);
+    run_to_end(&scene, &b, &[]);
+    assert!(b.join("checkpoint.json").exists());
+    resume(&scene, &b);
+    assert_same_outputs(&a, &b, SCENE_STEPS);
+}
+
+#[test]
+fn resume_without_checkpoint_fails_naming_checkpoint_json() {
+    let dir = fresh_dir("no_checkpoint");
+    for d in [dir.clone(), dir.join("does_not_exist")] {
+        let o = pfem()
+            .arg("run")
+            .arg(SCENE)
+            .arg("--resume")
+            .arg(&d)
+            .arg("--quiet")
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            o.status.code().is_some_and(|c| c != 0),
+            "{}: exit {:?}\n{err}",
+            d.display(),
+            o.status
+        );
+        assert!(
+            err.contains("checkpoint.json"),
+            "{}: message does not name checkpoint.json:\n{err}",
+            d.display()
+        );
+        assert!(!err.contains("panicked"), "{}: panic:\n{err}", d.display());
+        assert!(!d.join("summary.json").exists());
+        assert!(!d.join("history.csv").exists());
+    }
+}
+
+#[test]
+fn resume_with_corrupt_checkpoint_fails_naming_checkpoint_json() {
+    let dir = fresh_dir("corrupt_checkpoint");
+    std::fs::write(dir.join("checkpoint.json"), "{\"state\": 1").unwrap();
+    let o = pfem()
+        .arg("run")
+        .arg(SCENE)
+        .arg("--resume")
+        .arg(&dir)
+        .arg("--quiet")
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        o.status.code().is_some_and(|c| c != 0),
+        "exit {:?}\n{err}",
+        o.status
+    );
+    assert!(err.contains("checkpoint.json"), "{err}");
+    assert!(!err.contains("panicked"), "panic:\n{err}");
+    assert!(!dir.join("summary.json").exists());
+}
