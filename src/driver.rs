@@ -653,6 +653,7 @@ fn history_columns(state: &State) -> Vec<String> {
         "area",
         "kinetic_energy",
         "ipm_iterations",
+        "pressure_iterations",
         "t_mesh",
         "t_assemble",
         "t_solve",
@@ -669,9 +670,9 @@ fn history_columns(state: &State) -> Vec<String> {
     columns
 }
 
-/// Number of leading timing columns' position in a history row: the columns
-/// from `t_mesh` on (up to the rigid bodies) are wall-clock timings.
-pub const HISTORY_TIMING_COLUMNS: std::ops::Range<usize> = 9..13;
+/// Positions of the wall-clock timing columns (`t_mesh` … `t_output`) in a
+/// history row; every other column is deterministic.
+pub const HISTORY_TIMING_COLUMNS: std::ops::Range<usize> = 10..14;
 
 /// Runs a scene to its end, writing VTK series, history.csv, summary.json
 /// and checkpoints; with `opts.resume`, continues from the latest checkpoint
@@ -758,6 +759,7 @@ pub fn run(
             prep.area,
             res.kinetic_energy,
             res.iterations as f64,
+            res.pressure_iterations as f64,
             prep.timings.mesh,
             prep.timings.assemble,
             prep.timings.solve,

@@ -5,6 +5,11 @@
 //! against 2 + π versus wall time, for T3 and T6 elements on uniform and
 //! graded clouds at several resolutions.
 //!
+//! `pfem-bench column [--out DIR]`: the granular column collapse
+//! (`configs/column_collapse.toml`): error of the normalised runout against
+//! Lube et al.'s 1.2·a, against wall time, for three particle spacings and
+//! two time steps.
+//!
 //! `pfem-bench solvers [--out DIR]`: Clarabel's QDLDL against faer's sparse
 //! LDLᵀ on the same footing programs (uniform clouds), solve time against
 //! problem size.
@@ -47,8 +52,9 @@ fn main() -> std::process::ExitCode {
     let result = match cli.which.as_str() {
         "footing" => footing(&cli),
         "solvers" => solvers(&cli),
+        "column" => column(&cli),
         other => {
-            eprintln!("error: unknown benchmark '{other}'; available: footing, solvers");
+            eprintln!("error: unknown benchmark '{other}'; available: footing, solvers, column");
             return std::process::ExitCode::from(2);
         }
     };
@@ -269,6 +275,78 @@ fn solvers(cli: &Cli) -> Result<(), pfem::Error> {
         path: md.clone(),
         source: e,
     })?;
+    println!("wrote {} and {}", md.display(), png.display());
+    Ok(())
+}
+
+fn column(cli: &Cli) -> Result<(), pfem::Error> {
+    let path = PathBuf::from("configs/column_collapse.toml");
+    let base = Scene::load(&path)?;
+    std::fs::create_dir_all(&cli.out).map_err(|e| pfem::Error::Io {
+        path: cli.out.clone(),
+        source: e,
+    })?;
+    let duration = base.time.dt * base.time.steps as f64;
+    let mut table = String::from(
+        "| spacing | dt | particles | steps | runout (L−L0)/L0 | Lube 1.2a | error % | H∞/H0 | failure angle ° | wall s |\n|---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    let mut series = Vec::new();
+    for dt in [0.004, 0.002] {
+        let mut s2 = Series2 {
+            name: format!("dt = {dt} s"),
+            points: vec![],
+        };
+        for h in [0.02, 0.015, 0.01] {
+            let mut s = base.clone();
+            s.output.vtk = false;
+            s.output.checkpoint_every = 0;
+            s.bodies[0].spacing = h;
+            s.time.dt = dt;
+            s.time.steps = (duration / dt).round() as usize;
+            let opts = RunOptions {
+                out: cli.out.join("runs"),
+                parts: 1,
+                progress: false,
+                resume: false,
+            };
+            let t = std::time::Instant::now();
+            let sum = run(&s, &path, &opts)?;
+            let wall = t.elapsed().as_secs_f64();
+            let g = &sum["granular_column"];
+            let r = g["normalised_runout"].as_f64().unwrap_or(f64::NAN);
+            let lube = g["lube_normalised_runout"].as_f64().unwrap_or(f64::NAN);
+            let err = (r - lube) / lube;
+            let _ = writeln!(
+                table,
+                "| {h} | {dt} | {} | {} | {r:.3} | {lube:.3} | {:+.1} | {:.3} | {:.1} | {wall:.1} |",
+                sum["particles"],
+                s.time.steps,
+                100.0 * err,
+                g["final_height_over_initial"].as_f64().unwrap_or(f64::NAN),
+                g["failure_angle_deg"].as_f64().unwrap_or(f64::NAN),
+            );
+            s2.points.push((wall, 100.0 * err.abs().max(1e-3)));
+            eprint!(".");
+        }
+        series.push(s2);
+    }
+    eprintln!();
+    println!("{table}");
+    let md = cli.out.join("column.md");
+    std::fs::write(&md, &table).map_err(|e| pfem::Error::Io {
+        path: md.clone(),
+        source: e,
+    })?;
+    let png = cli.out.join("column.png");
+    line_chart(
+        &png,
+        "Granular column (a = 0.5): runout error against wall time",
+        "wall time per run [s]",
+        "|runout − Lube 1.2a| / (1.2a) [%]",
+        &series,
+        true,
+        true,
+    )?;
     println!("wrote {} and {}", md.display(), png.display());
     Ok(())
 }
