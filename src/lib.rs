@@ -19,3 +19,4 @@ pub mod output;
 pub mod particles;
 pub mod partition;
 pub mod remesh;
+pub mod report;
