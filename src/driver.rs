@@ -194,6 +194,18 @@ pub fn prepare(scene: &Scene, state: &State, parts: usize, dt: f64, pressure: &[
     let nodes = boundary_nodes(&triangles, p, &h, scene.mesh.element, &cohesion);
     let contacts = detect(&nodes, rigid, dt);
     assemblies.push(assemble_contacts(&contacts, rigid, dt));
+    let flux = scene
+        .mesh
+        .boundary_flux
+        .unwrap_or(scene.mode == Mode::Dynamic);
+    if scene.mesh.element == ElementKind::T6 && flux {
+        let edges: Vec<([u64; 2], [f64; 2])> = nodes
+            .iter()
+            .filter(|n| !n.key.is_vertex())
+            .map(|n| ([n.key.0, n.key.1], n.normal))
+            .collect();
+        assemblies.push(crate::assembly::assemble_boundary_flux(&edges));
+    }
     let program = ConicProgram::gather(&assemblies);
     Prepared {
         elements,

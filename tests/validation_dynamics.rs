@@ -302,7 +302,8 @@ fn area_extremes(areas: &[f64]) -> (f64, f64) {
 /// c = 2 kPa, ρ = 2000, rough floor, h = 0.1 m, Δt = 5 ms.
 ///
 /// Tolerance: area within 1 % of the initial one over the early collapse,
-/// t ≤ 0.2 s (measured: −0.87 %, so this guard is close to its limit). The full run is the ignored test below.
+/// t ≤ 0.2 s (measured: −0.87 % before boundary-flux rows, −0.006 % with
+/// them, the dynamic-mode default). The full run is the ignored test below.
 #[test]
 fn tresca_collapse_conserves_area_early_stage() {
     let (lo, hi) = area_extremes(&collapse_areas(0.2, "collapse-early"));
@@ -312,7 +313,12 @@ fn tresca_collapse_conserves_area_early_stage() {
 /// As above, over the whole collapse (t ≤ 0.5 s; the kinetic energy peaks
 /// near 0.33 s). Tolerance 1 %.
 ///
-/// Ignored: it fails. Measured (h = 0.1 m, Δt = 5 ms): −1.2 % by t = 0.25 s
+/// Ignored: it fails. With the boundary-flux rows (dynamic default) the area
+/// is conserved to 0.01 % while the connectivity is unchanged, and every
+/// loss comes from the alpha shape dropping boundary triangles: 228 → 226
+/// elements at step 52 (−0.47 %), → 224 at step 88 (−1.69 % in all at
+/// t = 0.5 s; α = 1.6 would give −0.82 %). Before those rows:
+/// measured (h = 0.1 m, Δt = 5 ms): −1.2 % by t = 0.25 s
 /// with the element count unchanged, −4.9 % by t = 0.5 s (228 → 222
 /// elements: the alpha shape drops ≈ 2.6 % in a few steps); with Δt = 2.5 ms
 /// −4.3 % by t = 0.5 s. At t = 0.25 s
@@ -320,8 +326,37 @@ fn tresca_collapse_conserves_area_early_stage() {
 /// connectivity does not converge away at first order in Δt or h. See the
 /// report for the suspected cause.
 #[test]
-#[ignore = "mesh area falls 4.9 % over the collapse (limit 1 %); see doc comment"]
+#[ignore = "alpha shape drops boundary triangles: area falls 1.7 % over the collapse (limit 1 %); see doc comment"]
 fn tresca_collapse_conserves_area_whole_run() {
     let (lo, hi) = area_extremes(&collapse_areas(0.5, "collapse-full"));
     assert!(lo > -0.01 && hi < 0.01, "area change {lo:+e} / {hi:+e}");
+}
+
+/// The boundary-flux rows make the particle boundary carry exactly the flux
+/// of the incompressible T6 field: while no triangle is added or dropped,
+/// the mesh area of the collapsing Tresca block is constant. Tolerance
+/// 0.1 % (measured ≤ 0.01 % over the first 50 steps, 0.25 s). Without the
+/// rows the same window loses 1.2 %.
+#[test]
+fn tresca_collapse_area_is_constant_while_connectivity_is() {
+    let mut scene = Scene::load(Path::new("tests/scenes/dyn_tresca_collapse.toml")).unwrap();
+    scene.time.steps = 50;
+    let (_, out) = run_scene(&scene, "collapse-flux");
+    let (h, rows) = history(&out);
+    let _ = std::fs::remove_dir_all(&out);
+    let areas = column(&h, &rows, "area");
+    let elements = column(&h, &rows, "elements");
+    let same: Vec<f64> = areas
+        .iter()
+        .zip(&elements)
+        .take_while(|(_, e)| **e == elements[0])
+        .map(|(a, _)| *a)
+        .collect();
+    assert!(
+        same.len() >= 40,
+        "connectivity changed after {} steps",
+        same.len()
+    );
+    let (lo, hi) = area_extremes(&same);
+    assert!(lo > -1e-3 && hi < 1e-3, "area change {lo:+e} / {hi:+e}");
 }

@@ -42,6 +42,8 @@ pub enum RowKey {
     Stress(ElemKey, u8, u8),
     /// Block `sub` of the contact of node with rigid body `body`.
     Contact(NodeKey, u32, u8),
+    /// Straight-edge flux condition of a boundary edge's midside node.
+    Flux(NodeKey),
 }
 
 /// A group of consecutive rows forming one cone block.
@@ -128,6 +130,30 @@ impl PartAssembly {
             }
         }
     }
+}
+
+/// Boundary-flux rows (T6): for every boundary edge `ab` with outward
+/// normal `n`, `nᵀ(v_m − ½v_a − ½v_b) = 0` — the quadratic bulge of the
+/// edge's normal velocity vanishes, so the particles, which move with the
+/// vertex velocities along straight edges, enclose exactly the area the
+/// T6 field conserves (∮ v·n over the straight boundary = ∮ v_T6·n).
+/// Without it an incompressible body loses area at every curved boundary
+/// flow, by ⅔·L·(v_m − v̄)·n·Δt per edge.
+pub fn assemble_boundary_flux(edges: &[([u64; 2], [f64; 2])]) -> PartAssembly {
+    let mut out = PartAssembly::default();
+    for &(e, n) in edges {
+        let m = NodeKey::midside(e[0], e[1]);
+        out.begin_group(RowKey::Flux(m), ConeKind::Zero(1), &[0.0]);
+        for (node, w) in [
+            (m, 1.0),
+            (NodeKey::vertex(e[0]), -0.5),
+            (NodeKey::vertex(e[1]), -0.5),
+        ] {
+            out.push(0, ColKey::Vel(node, 0), -w * n[0]);
+            out.push(0, ColKey::Vel(node, 1), -w * n[1]);
+        }
+    }
+    out
 }
 
 /// Step parameters the element assembly needs.

@@ -94,6 +94,12 @@ pub struct MeshSettings {
     pub alpha: f64,
     /// Relative deterministic jitter of lattice particles (× local spacing).
     pub jitter: f64,
+    /// T6: tie each boundary edge's normal velocity to be linear, so the
+    /// particle boundary conserves the area the element conserves
+    /// (default: on in dynamic mode, off in quasi-static mode, where the
+    /// extra kinematic constraint stiffens a limit load: Prandtl's N_c
+    /// +0.93 % with it against +0.35 % without).
+    pub boundary_flux: Option<bool>,
 }
 
 impl Default for MeshSettings {
@@ -102,6 +108,7 @@ impl Default for MeshSettings {
             element: ElementKind::T6,
             alpha: 1.3,
             jitter: 1e-6,
+            boundary_flux: None,
         }
     }
 }
