@@ -139,6 +139,14 @@ pub fn detect(nodes: &[BoundaryNode], bodies: &[Rigid], dt: f64) -> Vec<Contact>
             } else {
                 pr.normal
             };
+            // A face buried in another rigid body (a wall's foot set into the
+            // floor) is not exposed to the soil.
+            let buried = bodies.iter().enumerate().any(|(k, o)| {
+                k != bi && o.shape.project(pr.closest).distance < -1e-9 * o.shape.size()
+            });
+            if buried {
+                continue;
+            }
             out.push(Contact {
                 node: n.key,
                 body: bi as u32,
@@ -150,7 +158,32 @@ pub fn detect(nodes: &[BoundaryNode], bodies: &[Rigid], dt: f64) -> Vec<Contact>
         }
     }
     out.sort_by(|a, b| (a.node, a.body).cmp(&(b.node, b.body)));
+    drop_implied(&mut out, bodies);
     out
+}
+
+/// Removes contacts whose rows another contact of the same node already
+/// implies, so that the split of a node's force between bodies is
+/// determinate: a rough contact with body A ties the node to A's velocity
+/// except for separation along `n_A`; a contact with a body B moving with A
+/// and `n_A·n_B ≥ 0` can then never be violated, and its multiplier would
+/// only trade force with A's (the foot of a column between wall and floor).
+fn drop_implied(contacts: &mut Vec<Contact>, bodies: &[Rigid]) {
+    let implied = |c: &Contact, all: &[Contact]| {
+        all.iter().any(|a| {
+            let (ba, bc) = (&bodies[a.body as usize], &bodies[c.body as usize]);
+            a.node == c.node
+                && a.body != c.body
+                && matches!(ba.interface, Interface::Rough)
+                && ba.velocity == bc.velocity
+                && a.normal[0] * c.normal[0] + a.normal[1] * c.normal[1] >= -1e-12
+                // of two rough contacts keep the one with the lower body index
+                && !(matches!(bc.interface, Interface::Rough) && c.body < a.body)
+        })
+    };
+    let keep: Vec<bool> = contacts.iter().map(|c| !implied(c, contacts)).collect();
+    let mut k = keep.iter();
+    contacts.retain(|_| *k.next().expect("one flag per contact"));
 }
 
 /// Contact normal at a body corner: the reversed soil normal `d`, clipped

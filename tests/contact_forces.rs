@@ -1,0 +1,65 @@
+//! Contact forces on rigid bodies are determinate: a smooth wall feels only
+//! normal force, and no equal-and-opposite pair builds up between two
+//! bodies that touch the same soil node (the foot of a column between wall
+//! and floor). Before the fix the pair grew to ±270 kN against a column
+//! weight of 520 N.
+
+use pfem::config::Scene;
+use pfem::driver::{run, RunOptions};
+use std::path::Path;
+
+#[test]
+fn smooth_wall_force_is_normal_and_no_force_pair_builds_up() {
+    let path = Path::new("tests/scenes/column_tiny.toml");
+    let mut scene = Scene::load(path).unwrap();
+    scene.output.vtk = false;
+    scene.output.checkpoint_every = 0;
+    let out = std::env::temp_dir().join(format!("pfem-contact-forces-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    run(
+        &scene,
+        path,
+        &RunOptions {
+            out: out.clone(),
+            parts: 1,
+            progress: false,
+            resume: false,
+        },
+    )
+    .unwrap();
+    let text = std::fs::read_to_string(out.join("history.csv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let (wfx, wfy, ffy) = (col("wall_fx"), col("wall_fy"), col("floor_fy"));
+    let body = &scene.bodies[0];
+    let (lo, hi) = match body.shape {
+        pfem::config::Shape::Rectangle { min, max } => (min, max),
+        _ => unreachable!(),
+    };
+    let weight = scene.materials[0].density * 9.81 * (hi[0] - lo[0]) * (hi[1] - lo[1]);
+    let mut rows = 0;
+    for line in lines {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        assert_eq!(
+            v[wfy], 0.0,
+            "step {}: a smooth vertical wall felt a vertical force",
+            v[0]
+        );
+        assert!(
+            v[wfx].abs() < weight,
+            "step {}: wall force {} against a weight of {weight}",
+            v[0],
+            v[wfx]
+        );
+        assert!(
+            v[ffy].abs() < 5.0 * weight,
+            "step {}: floor force {} against a weight of {weight}",
+            v[0],
+            v[ffy]
+        );
+        rows += 1;
+    }
+    assert_eq!(rows, scene.time.steps);
+    let _ = std::fs::remove_dir_all(&out);
+}
