@@ -574,10 +574,15 @@ pub fn solve_step(scene: &Scene, state: &State, parts: usize) -> Result<Solved, 
             Err(_) => {}
             Ok(mut res) => {
                 res.particle_stress = particle_stress(scene, &prep, &res);
+                // Lagged materials keep the pressure their iteration converged
+                // on; others record the mean stress for the output.
                 res.pressure = if lagged {
                     pressure
                 } else {
-                    particle_pressure(scene, &prep, &res)
+                    res.particle_stress
+                        .iter()
+                        .map(|s| 0.5 * (s[0] + s[1]))
+                        .collect()
                 };
                 res.pressure_iterations = iteration;
                 let crossing = max_crossing(state, &prep, &res, dt);
