@@ -532,10 +532,13 @@ pub fn solve_step(scene: &Scene, state: &State, parts: usize) -> Result<Solved, 
         let mut outcome;
         let mut prep;
         let mut iteration = 0;
+        let mut spent = Timings::default();
         // Pressure iteration (non-associated materials only): re-solve with
         // the new mean stress until it changes by less than 1 %.
         loop {
             prep = prepare(scene, state, parts, dt, &pressure);
+            spent.mesh += prep.timings.mesh;
+            spent.assemble += prep.timings.assemble;
             if prep.elements.is_empty() {
                 return Err(Error::Mesh {
                     step: state.step + 1,
@@ -545,7 +548,7 @@ pub fn solve_step(scene: &Scene, state: &State, parts: usize) -> Result<Solved, 
             let t = Instant::now();
             outcome = solve(&prep.program, &scene.solver)
                 .map(|sol| extract(scene, state, &prep, &sol, dt));
-            prep.timings.solve += t.elapsed().as_secs_f64();
+            spent.solve += t.elapsed().as_secs_f64();
             iteration += 1;
             let Ok(res) = &outcome else { break };
             if !lagged {
@@ -562,6 +565,8 @@ pub fn solve_step(scene: &Scene, state: &State, parts: usize) -> Result<Solved, 
                 break;
             }
         }
+        // Every pass of the pressure iteration counts in the step's timings.
+        prep.timings = spent;
         let can_retry = retries < scene.time.max_retries;
         match outcome {
             Err(e) if !can_retry => {
