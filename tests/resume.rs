@@ -258,33 +258,39 @@ fn resuming_a_finished_run_rewrites_identical_output() {
     assert_same_outputs(&a, &b, SCENE_STEPS);
 }
 
+/// `--resume dir` fails with a non-zero exit and a message naming
+/// checkpoint.json, without a panic and without writing results.
+fn assert_resume_fails(d: &Path) {
+    let o = pfem()
+        .arg("run")
+        .arg(SCENE)
+        .arg("--resume")
+        .arg(d)
+        .arg("--quiet")
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        o.status.code().is_some_and(|c| c != 0),
+        "{}: exit {:?}\n{err}",
+        d.display(),
+        o.status
+    );
+    assert!(
+        err.contains("checkpoint.json"),
+        "{}: message does not name checkpoint.json:\n{err}",
+        d.display()
+    );
+    assert!(!err.contains("panicked"), "{}: panic:\n{err}", d.display());
+    assert!(!d.join("summary.json").exists());
+    assert!(!d.join("history.csv").exists());
+}
+
 #[test]
 fn resume_without_checkpoint_fails_naming_checkpoint_json() {
     let dir = fresh_dir("no_checkpoint");
     for d in [dir.clone(), dir.join("does_not_exist")] {
-        let o = pfem()
-            .arg("run")
-            .arg(SCENE)
-            .arg("--resume")
-            .arg(&d)
-            .arg("--quiet")
-            .output()
-            .unwrap();
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert!(
-            o.status.code().is_some_and(|c| c != 0),
-            "{}: exit {:?}\n{err}",
-            d.display(),
-            o.status
-        );
-        assert!(
-            err.contains("checkpoint.json"),
-            "{}: message does not name checkpoint.json:\n{err}",
-            d.display()
-        );
-        assert!(!err.contains("panicked"), "{}: panic:\n{err}", d.display());
-        assert!(!d.join("summary.json").exists());
-        assert!(!d.join("history.csv").exists());
+        assert_resume_fails(&d);
     }
 }
 
@@ -292,21 +298,5 @@ fn resume_without_checkpoint_fails_naming_checkpoint_json() {
 fn resume_with_corrupt_checkpoint_fails_naming_checkpoint_json() {
     let dir = fresh_dir("corrupt_checkpoint");
     std::fs::write(dir.join("checkpoint.json"), "{\"state\": 1").unwrap();
-    let o = pfem()
-        .arg("run")
-        .arg(SCENE)
-        .arg("--resume")
-        .arg(&dir)
-        .arg("--quiet")
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(
-        o.status.code().is_some_and(|c| c != 0),
-        "exit {:?}\n{err}",
-        o.status
-    );
-    assert!(err.contains("checkpoint.json"), "{err}");
-    assert!(!err.contains("panicked"), "panic:\n{err}");
-    assert!(!dir.join("summary.json").exists());
+    assert_resume_fails(&dir);
 }
