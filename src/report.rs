@@ -7,12 +7,19 @@ use crate::output::HistoryTable;
 use crate::particles::fill_bodies;
 use std::path::Path;
 
-/// Whether each particle belongs to a triangle of the state's mesh.
-pub fn meshed_particles(scene: &Scene, state: &State) -> Vec<bool> {
+/// The alpha-shape mesh of the state's particles (particle ids, which are
+/// their indices), as the next step would build it.
+fn final_mesh(scene: &Scene, state: &State) -> Vec<[u64; 3]> {
     let p = &state.particles;
     let ids: Vec<u64> = p.id.iter().map(|i| i.0).collect();
     let exclude = |c: [f64; 2]| state.rigid.iter().any(|r| r.shape.contains(c));
-    let tris = crate::remesh::mesh(&ids, &p.pos, &state.spacing, 1, scene.mesh.alpha, &exclude);
+    crate::remesh::mesh(&ids, &p.pos, &state.spacing, 1, scene.mesh.alpha, &exclude)
+}
+
+/// Whether each particle belongs to a triangle of the state's mesh.
+pub fn meshed_particles(scene: &Scene, state: &State) -> Vec<bool> {
+    let p = &state.particles;
+    let tris = final_mesh(scene, state);
     let mut meshed = vec![false; p.len()];
     for &id in tris.iter().flatten() {
         meshed[id as usize] = true;
@@ -339,6 +346,15 @@ pub fn penetration_report(
         .position(|r| &r.name == name)
         .unwrap_or(0);
     let (lo, _) = state.rigid[bi].shape.bbox();
+    let behind = [-k.direction[0], -k.direction[1]];
+    let pos = &state.particles.pos;
+    let cover = ray_length_inside(
+        state.rigid[bi].shape.centroid(),
+        behind,
+        final_mesh(scene, state)
+            .iter()
+            .map(|t| t.map(|i| pos[i as usize])),
+    );
     Ok(Some(serde_json::json!({
         "body": name,
         "width": k.width,
@@ -354,7 +370,62 @@ pub fn penetration_report(
         "max_step_change_beyond_0.05B_after_contact": max_jump,
         "embedment_below_initial_surface": top - lo[1],
         "final_velocity": state.rigid[bi].velocity,
+        "soil_cover_behind": cover,
+        "soil_cover_behind_over_width": cover / k.width,
     })))
+}
+
+/// Tie-break for a ray running exactly along a triangle's edge `a → b`
+/// (the rasteriser's top-left rule): taken counter-clockwise, the edge
+/// belongs to its triangle when it points down, or left if horizontal. The
+/// two triangles that share an edge run it in opposite directions, so
+/// exactly one of them owns it.
+fn owns_edge(orient: f64, a: [f64; 2], b: [f64; 2]) -> bool {
+    let s = orient.signum();
+    let (ex, ey) = (s * (b[0] - a[0]), s * (b[1] - a[1]));
+    ey < 0.0 || (ey == 0.0 && ex < 0.0)
+}
+
+/// Length of the ray `from + t·dir` (t ≥ 0, `dir` a unit vector) that lies
+/// inside the triangles (which must not overlap). Started at a penetrator's
+/// centroid and pointed against its motion, it is the thickness of soil
+/// that has closed behind it: zero while the trench it cut stays open.
+pub fn ray_length_inside(
+    from: [f64; 2],
+    dir: [f64; 2],
+    triangles: impl Iterator<Item = [[f64; 2]; 3]>,
+) -> f64 {
+    let mut total = 0.0;
+    for t in triangles {
+        // Signed area decides which side of each edge is inside.
+        let orient =
+            (t[1][0] - t[0][0]) * (t[2][1] - t[0][1]) - (t[1][1] - t[0][1]) * (t[2][0] - t[0][0]);
+        if orient == 0.0 {
+            continue;
+        }
+        let (mut lo, mut hi) = (0.0f64, f64::INFINITY);
+        for e in 0..3 {
+            let (a, b) = (t[e], t[(e + 1) % 3]);
+            // Inside: orient·cross(b − a, p − a) ≥ 0 for p = from + t·dir,
+            // which is linear in t: f0 + t·f1 ≥ 0.
+            let cross = |p: [f64; 2]| (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]);
+            let f0 = orient.signum() * cross(from);
+            let f1 = orient.signum() * ((b[0] - a[0]) * dir[1] - (b[1] - a[1]) * dir[0]);
+            if f1 > 0.0 {
+                lo = lo.max(-f0 / f1);
+            } else if f1 < 0.0 {
+                hi = hi.min(-f0 / f1);
+            } else if f0 < 0.0 || (f0 == 0.0 && !owns_edge(orient, a, b)) {
+                // Parallel to the edge and outside it, or running along it:
+                // an edge shared by two triangles is counted once.
+                hi = lo;
+            }
+        }
+        if hi > lo {
+            total += hi - lo;
+        }
+    }
+    total
 }
 
 /// Sums over all steps of the energy columns of history.csv
@@ -399,4 +470,43 @@ pub fn energy_totals(history: &HistoryTable) -> Option<serde_json::Value> {
         }
     }
     Some(out.into())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ray_length_inside;
+
+    /// The unit square as two triangles, one clockwise and one not.
+    fn square() -> Vec<[[f64; 2]; 3]> {
+        vec![
+            [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]],
+            [[0.0, 0.0], [0.0, 1.0], [1.0, 1.0]],
+        ]
+    }
+
+    #[test]
+    fn ray_length_inside_triangles() {
+        let up = [0.0, 1.0];
+        let len =
+            |from: [f64; 2], dir: [f64; 2]| ray_length_inside(from, dir, square().into_iter());
+        // From below, through the whole square (both triangles, split at the
+        // diagonal): 1.
+        assert!((len([0.3, -2.0], up) - 1.0).abs() < 1e-15);
+        // From inside: the part above the start.
+        assert!((len([0.3, 0.25], up) - 0.75).abs() < 1e-15);
+        // Pointing away, or passing beside: nothing.
+        assert_eq!(len([0.3, 2.0], up), 0.0);
+        assert_eq!(len([1.5, -2.0], up), 0.0);
+        // Along the diagonal direction from the origin: √2.
+        let d = std::f64::consts::FRAC_1_SQRT_2;
+        assert!((len([-1.0, -1.0], [d, d]) - 2f64.sqrt()).abs() < 1e-12);
+        // The same diagonal the other way round, and down the shared edge
+        // of two squares side by side: counted once.
+        assert!((len([2.0, 2.0], [-d, -d]) - 2f64.sqrt()).abs() < 1e-12);
+        let two: Vec<[[f64; 2]; 3]> = square()
+            .into_iter()
+            .chain(square().into_iter().map(|t| t.map(|p| [p[0] + 1.0, p[1]])))
+            .collect();
+        assert!((ray_length_inside([1.0, -1.0], up, two.into_iter()) - 1.0).abs() < 1e-15);
+    }
 }

@@ -188,6 +188,43 @@ fn dropped_penetrator_energy_budget_closes_and_it_comes_to_rest() {
     assert_history_equal(&dir, &three);
 }
 
+const PIPE_WEIGHT: &str = "tests/scenes/pipe_weight_small.toml";
+
+/// A rough pipe pushed 2.5·D into Tresca soil with weight (c/(γD) = 0.51):
+/// the walls of its trench fall in and soil closes over it, so the ray from
+/// its centre against the motion crosses soil (summary `soil_cover_behind`).
+/// The same scene without gravity keeps the trench open all the way down —
+/// nothing pulls the walls together in weightless soil — so that ray
+/// crosses no triangle at all.
+#[test]
+fn soil_closes_over_a_pipe_only_in_soil_with_weight() {
+    let heavy = run(PIPE_WEIGHT, "pipe_weight", 1);
+    let text = std::fs::read_to_string(PIPE_WEIGHT).unwrap();
+    let weightless = text.replace("gravity = [0.0, -9.81]", "gravity = [0.0, 0.0]");
+    assert_ne!(text, weightless);
+    let scene = Path::new(env!("CARGO_TARGET_TMPDIR")).join("pipe_weightless.toml");
+    std::fs::write(&scene, weightless).unwrap();
+    let light = run(scene.to_str().unwrap(), "pipe_weightless", 1);
+    let cover = |dir: &Path| {
+        let p = &summary(dir)["penetration"];
+        (
+            p["soil_cover_behind_over_width"].as_f64().unwrap(),
+            p["final_depth"].as_f64().unwrap(),
+        )
+    };
+    let (c_heavy, d_heavy) = cover(&heavy);
+    let (c_light, d_light) = cover(&light);
+    eprintln!("soil over the pipe: {c_heavy:.3}·D at {d_heavy:.2}·D with weight, {c_light}·D at {d_light:.2}·D without");
+    // Both went deeper than 2·D, so the trench is deeper than the pipe.
+    assert!(
+        d_heavy > 2.0 && d_light > 2.0,
+        "depths {d_heavy}, {d_light}"
+    );
+    // Closed: at least a quarter of a diameter of soil above the pipe.
+    assert!(c_heavy > 0.25, "soil cover {c_heavy}·D with weight");
+    assert_eq!(c_light, 0.0, "soil over the pipe in weightless soil");
+}
+
 /// A hexagonal cloud with a circular hole (soil closed round a pipe):
 /// with the rigid body excluded as in the driver, no surviving triangle
 /// has an edge passing through the pipe — for a pipe much larger than the
