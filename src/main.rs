@@ -154,18 +154,31 @@ fn check(path: PathBuf, comm: &dyn Comm) -> Result<(), pfem::Error> {
     let state = State::new(&scene);
     let prep = driver::prepare(&scene, &state, 1, scene.time.dt, &state.pressure, &Serial);
     let p = &prep.program;
-    println!("scene       {} ({})", scene.name, path.display());
-    println!(
+    use std::fmt::Write as _;
+    let mut text = String::new();
+    writeln!(text, "scene       {} ({})", scene.name, path.display())
+        .expect("formatting into a String");
+    writeln!(
+        text,
         "mode        {:?}, element {:?}, {} step(s) of dt = {}",
         scene.mode, scene.mesh.element, scene.time.steps, scene.time.dt
-    );
-    println!("particles   {}", state.particles.len());
-    println!("elements    {}", prep.elements.len());
-    println!("contacts    {}", prep.contacts.len());
-    println!("cones       {} blocks", p.cones.len());
-    println!("unknowns    {}", p.n());
-    println!("rows        {}", p.m());
-    println!("nonzeros    {}", p.nnz());
-    println!("area        {}", prep.area);
-    Ok(())
+    )
+    .expect("formatting into a String");
+    writeln!(text, "particles   {}", state.particles.len()).expect("formatting into a String");
+    writeln!(text, "elements    {}", prep.elements.len()).expect("formatting into a String");
+    writeln!(text, "contacts    {}", prep.contacts.len()).expect("formatting into a String");
+    writeln!(text, "cones       {} blocks", p.cones.len()).expect("formatting into a String");
+    writeln!(text, "unknowns    {}", p.n()).expect("formatting into a String");
+    writeln!(text, "rows        {}", p.m()).expect("formatting into a String");
+    writeln!(text, "nonzeros    {}", p.nnz()).expect("formatting into a String");
+    writeln!(text, "area        {}", prep.area).expect("formatting into a String");
+    // `pfem check … | head` closes the pipe early: not an error of the scene.
+    let mut out = std::io::stdout().lock();
+    match std::io::Write::write_all(&mut out, text.as_bytes()) {
+        Err(source) if source.kind() != std::io::ErrorKind::BrokenPipe => Err(pfem::Error::Io {
+            path: "<stdout>".into(),
+            source,
+        }),
+        _ => Ok(()),
+    }
 }
