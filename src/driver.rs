@@ -365,7 +365,7 @@ pub fn boundary_nodes(
             speed: speed(p.vel[id as usize]),
         });
     }
-    out.sort_by(|a, b| a.key.cmp(&b.key));
+    out.sort_by_key(|a| a.key);
     out
 }
 
@@ -649,7 +649,7 @@ pub struct Solved {
 /// What rank 0 tells every rank after a solve.
 #[derive(serde::Serialize, serde::Deserialize)]
 enum Outcome {
-    Solved(StepResult),
+    Solved(Box<StepResult>),
     NoElements,
     Failed(String),
 }
@@ -672,7 +672,7 @@ fn solve_on_root(
             Ok(sol) => {
                 let mut res = extract(scene, state, prep, &sol, dt);
                 res.particle_stress = particle_stress(scene, prep, &res);
-                Outcome::Solved(res)
+                Outcome::Solved(Box::new(res))
             }
             Err(e) => {
                 let text = e.to_string();
@@ -682,7 +682,7 @@ fn solve_on_root(
         }
     });
     match parallel::broadcast(comm, root) {
-        Outcome::Solved(res) => Ok(res),
+        Outcome::Solved(res) => Ok(*res),
         Outcome::NoElements => Err(None),
         Outcome::Failed(text) => Err(Some(
             error.unwrap_or(crate::solve::SolveError::OnRoot(text)),

@@ -1,6 +1,9 @@
 //! `pfem`: the command-line front end. Parses the CLI, loads the scene and
 //! calls the driver; exit code 2 for bad input, 1 for a failed run.
 
+// Errors are the cold path (see the library crate).
+#![allow(clippy::result_large_err)]
+
 use clap::{Parser, Subcommand};
 use pfem::config::Scene;
 use pfem::driver::{self, RunOptions, State};

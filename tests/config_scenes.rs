@@ -159,7 +159,7 @@ fn garbage_text_is_an_error_not_a_panic() {
         "é = [1,",
     ] {
         let r = Scene::from_toml(text, Path::new("garbage.toml"));
-        let e = r.err().expect("garbage must not load");
+        let e = r.expect_err("garbage must not load");
         assert!(e.to_string().contains("garbage.toml"));
     }
 }
@@ -257,9 +257,7 @@ fn a_scene_without_bodies_is_rejected() {
         "name = \"footing-small\"\nbodies = []",
         1,
     );
-    let e = Scene::from_toml(&text, Path::new("nobody.toml"))
-        .err()
-        .expect("no bodies");
+    let e = Scene::from_toml(&text, Path::new("nobody.toml")).expect_err("no bodies");
     assert!(
         e.key == "bodies" || e.key.starts_with("rigid_bodies[0]"),
         "{e}"
@@ -309,8 +307,6 @@ fn mutated_scenes_never_panic() {
     let crlf = footing()
         .replace('\n', "\r\n")
         .replace("cohesion = 1.0", "cohesion = x");
-    let e = Scene::from_toml(&crlf, Path::new("crlf.toml"))
-        .err()
-        .expect("bad value");
+    let e = Scene::from_toml(&crlf, Path::new("crlf.toml")).expect_err("bad value");
     assert!(e.to_string().contains("| cohesion = x\n"), "{e}");
 }

@@ -206,7 +206,7 @@ fn kill_resume_compare(name: &str, min_rows: impl Fn(usize) -> usize) {
         let ck: serde_json::Value =
             serde_json::from_slice(&std::fs::read(b.join("checkpoint.json")).unwrap()).unwrap();
         let ck_step = ck["state"]["step"].as_u64().unwrap() as usize;
-        assert!(ck_step > 0 && ck_step % CHECKPOINT_EVERY == 0 && ck_step <= rows);
+        assert!(ck_step > 0 && ck_step.is_multiple_of(CHECKPOINT_EVERY) && ck_step <= rows);
 
         let t = Instant::now();
         resume(&scene, &b);

@@ -20,6 +20,9 @@
 //! (`mpirun -n r BIN`, one rayon thread per rank). BIN must be built with
 //! `cargo build --release --features mpi`.
 
+// Errors are the cold path (see the library crate).
+#![allow(clippy::result_large_err)]
+
 use clap::Parser;
 use pfem::config::{ElementKind, Refinement, Scene};
 use pfem::driver::{run, RunOptions};

@@ -106,8 +106,8 @@ fn graded_body_is_finer_near_the_zone() {
     };
     let near = mean(&|x| x[0].hypot(x[1]) < 0.25);
     let far = mean(&|x| x[0].abs() > 2.0);
-    assert!(near <= 0.05 && near >= 0.02, "near {near}");
-    assert!(far >= 0.2 && far <= 0.25, "far {far}");
+    assert!((0.02..=0.05).contains(&near), "near {near}");
+    assert!((0.2..=0.25).contains(&far), "far {far}");
     // Nearest neighbours never exceed the local spacing (no holes).
     let body = &s.bodies[0];
     for (x, d) in p.pos.iter().zip(&nn) {

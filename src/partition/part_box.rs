@@ -42,7 +42,10 @@ impl PartBox {
 
     /// Whether the box contains no point.
     pub fn is_empty(&self) -> bool {
-        !(self.min[0] <= self.max[0] && self.min[1] <= self.max[1])
+        // Negated so that a box with NaN bounds counts as empty.
+        #[allow(clippy::neg_cmp_op_on_partial_ord)]
+        let empty = !(self.min[0] <= self.max[0] && self.min[1] <= self.max[1]);
+        empty
     }
 
     /// Extent `max − min` per axis (negative infinity for the empty box).

@@ -80,7 +80,7 @@ impl ConicProgram {
                     .map(move |(gi, g)| (class(&g.cone), g.key, pi, gi))
             })
             .collect();
-        order.sort_unstable_by(|x, y| (x.0, x.1).cmp(&(y.0, y.1)));
+        order.sort_unstable_by_key(|x| (x.0, x.1));
         debug_assert!(
             order.windows(2).all(|w| w[0].1 != w[1].1),
             "duplicate row group"
@@ -125,7 +125,7 @@ impl ConicProgram {
         let mut terms: Vec<_> = parts.iter().flat_map(|p| p.cols.iter().copied()).collect();
         // Stable: terms of one source keep their emission order, so sums are
         // formed in the same order whatever the number of parts.
-        terms.sort_by(|x, y| (x.col, x.source).cmp(&(y.col, y.source)));
+        terms.sort_by_key(|x| (x.col, x.source));
         let mut q = vec![0.0; n];
         let mut pd = vec![0.0; n];
         let mut j = 0;

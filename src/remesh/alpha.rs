@@ -100,6 +100,8 @@ fn keep_triangle(
     let cross = e1[0] * e2[1] - e1[1] * e2[0];
     let area = 0.5 * cross.abs();
     let h_mean = (cloud.h[p] + cloud.h[q] + cloud.h[r]) / 3.0;
+    // Written negated so that a NaN area is rejected too.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
     if !(area > DEGENERATE_AREA * h_mean * h_mean) {
         return None;
     }
@@ -109,9 +111,10 @@ fn keep_triangle(
     let abc = len(e1) * len(e2) * len(e3);
     let (a, b, c) = (cloud.ids[p], cloud.ids[q], cloud.ids[r]);
     let key = if cross > 0.0 { [a, b, c] } else { [a, c, b] };
-    if !(abc <= 4.0 * area * alpha * h_mean)
-        && !(abc <= 4.0 * area * alpha_keep * h_mean && previous.binary_search(&key).is_ok())
-    {
+    // A NaN circumradius passes neither test.
+    let fresh = abc <= 4.0 * area * alpha * h_mean;
+    let kept = abc <= 4.0 * area * alpha_keep * h_mean && previous.binary_search(&key).is_ok();
+    if !(fresh || kept) {
         return None;
     }
     let centroid = [(xp[0] + xq[0] + xr[0]) / 3.0, (xp[1] + xq[1] + xr[1]) / 3.0];

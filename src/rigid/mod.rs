@@ -281,7 +281,7 @@ fn detect_among(nodes: &[BoundaryNode], bodies: &[Rigid], dt: f64, tree: bool) -
             });
         }
     }
-    out.sort_by(|a, b| (a.node, a.body).cmp(&(b.node, b.body)));
+    out.sort_by_key(|a| (a.node, a.body));
     drop_implied(&mut out, bodies);
     out
 }
