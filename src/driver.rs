@@ -1,8 +1,8 @@
 //! The time loop: `partition → remesh → assemble → solve → update → output`.
 
 use crate::assembly::{
-    assemble_elements, lumped_fraction, stress_point_operators, ColKey, MaterialForm, PartAssembly,
-    RowKey, StepParams, OPS_LEN,
+    assemble_elements, lumped_fraction, stress_point_operators, stress_point_pressure, ColKey,
+    MaterialForm, PartAssembly, RowKey, StepParams, OPS_LEN,
 };
 use crate::config::{ElementKind, Mode, Scene};
 use crate::energy::EnergyBudget;
@@ -406,6 +406,7 @@ pub fn extract(
     prep: &Prepared,
     sol: &Solution,
     dt: f64,
+    pressure: &[f64],
 ) -> StepResult {
     let prog = &prep.program;
     let col = |k: ColKey| prog.cols.binary_search(&k).ok();
@@ -433,8 +434,10 @@ pub fn extract(
     let mut ops = [0.0; OPS_LEN];
     let mut energy = EnergyBudget::default();
     let inertia = scene.mode == Mode::Dynamic;
+    let lagged = |id: u64| pressure.get(id as usize).copied().unwrap_or(0.0);
     for e in &prep.elements {
-        let form = &forms[e.body as usize].dissipation;
+        let material = &forms[e.body as usize];
+        let form = &material.dissipation;
         let (nodes, _, area) = stress_point_operators(e, scene.mesh.element, &mut ops);
         let v: Vec<f64> = e.nodes[..nodes]
             .iter()
@@ -456,6 +459,14 @@ pub fn extract(
             }
             let mut s = [0.0; 3];
             stress_from_multipliers::<D2>(form, &z, &mut s);
+            // A pressure-dependent point's objective dᵀĒv was scaled by its
+            // strength: so is the d in σ = d − Gᵀz.
+            let p_lag = stress_point_pressure(e, k, points, &lagged);
+            if let Some(scale) = material.strength(p_lag) {
+                for (si, di) in s.iter_mut().zip(&form.objective_e) {
+                    *si += (scale - 1.0) * di;
+                }
+            }
             let ebar = &ops[k * 3 * cols..(k + 1) * 3 * cols];
             for (i, si) in s.iter().enumerate() {
                 d += si * (0..cols).map(|c| ebar[i * cols + c] * v[c]).sum::<f64>();
@@ -661,6 +672,7 @@ fn solve_on_root(
     state: &State,
     prep: &Prepared,
     dt: f64,
+    pressure: &[f64],
     comm: &dyn Comm,
 ) -> Result<StepResult, Option<crate::solve::SolveError>> {
     let mut error = None;
@@ -670,7 +682,7 @@ fn solve_on_root(
         }
         match solve(&prep.program, &scene.solver) {
             Ok(sol) => {
-                let mut res = extract(scene, state, prep, &sol, dt);
+                let mut res = extract(scene, state, prep, &sol, dt, pressure);
                 res.particle_stress = particle_stress(scene, prep, &res);
                 Outcome::Solved(Box::new(res))
             }
@@ -721,7 +733,7 @@ pub fn solve_step(
             spent.mesh += prep.timings.mesh;
             spent.assemble += prep.timings.assemble;
             let t = Instant::now();
-            outcome = solve_on_root(scene, state, &prep, dt, comm);
+            outcome = solve_on_root(scene, state, &prep, dt, &pressure, comm);
             spent.solve += t.elapsed().as_secs_f64();
             iteration += 1;
             let res = match &outcome {

@@ -108,3 +108,33 @@ fn prandtl_reissner_mc30_within_two_percent() {
     );
     assert!(err.abs() < 0.02, "N_c = {n}, error {:.3} %", 100.0 * err);
 }
+
+/// The pressure iteration with ψ = φ flows by the φ-cone itself (the
+/// ψ-cone through each lagged yield point is the yield cone): it must give
+/// the associated N_c, and the pressure iteration must settle.
+#[test]
+fn pressure_iteration_with_psi_equal_phi_is_associated() {
+    let mut scene = Scene::load(Path::new("configs/footing_mc30.toml")).unwrap();
+    scene.output.vtk = false;
+    let (assoc, _, _) = nc(&scene, "mc30_assoc");
+    let m = &mut scene.materials[0];
+    m.dilation_angle = Some(m.friction_angle);
+    m.nonassociated = pfem::config::NonAssociated::PressureIteration;
+    let (lagged, _, out) = nc(&scene, "mc30_lagged");
+    println!("N_c associated {assoc:.12}, pressure iteration ψ = φ {lagged:.12}");
+    assert!(
+        ((lagged - assoc) / assoc).abs() < 1e-9,
+        "{lagged} vs {assoc}"
+    );
+    // The strength does not depend on the pressure: the second solve
+    // confirms the first.
+    let history = std::fs::read_to_string(out.join("history.csv")).unwrap();
+    let mut lines = history.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let k = header
+        .iter()
+        .position(|c| *c == "pressure_iterations")
+        .unwrap();
+    let row: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(row[k], "2");
+}

@@ -10,10 +10,14 @@ pub struct MaterialForm {
     pub dissipation: DissipationForm,
     /// Density ρ.
     pub density: f64,
-    /// `Some((c, φ))` for non-associated flow by pressure iteration: the
-    /// dissipation form is Tresca's and each stress point's strength is
-    /// `k = max(0, c·cosφ − p·sinφ)`, `p` the lagged mean stress.
-    pub pressure_dependent: Option<(f64, f64)>,
+    /// `Some((c, φ, ψ))` for non-associated flow by pressure iteration.
+    /// Each stress point flows by the Mohr–Coulomb cone of angle ψ that
+    /// passes through its yield point at the lagged mean stress `p`: with
+    /// `k(p) = c·cosφ − p·sinφ`, that cone's cohesion is
+    /// `c̃ = (k(p) + p·sinψ)/cosψ` (ψ = 0: Tresca's form with strength
+    /// `k(p)`). The dissipation form is that of cohesion 1, scaled per
+    /// stress point by [`MaterialForm::strength`].
+    pub pressure_dependent: Option<(f64, f64, f64)>,
 }
 
 /// Davis's reduction for non-associated flow (dilation angle ψ < φ):
@@ -49,10 +53,17 @@ impl MaterialForm {
     /// The assembly's view of a material.
     pub fn new(m: &Material) -> Self {
         if m.nonassociated == NonAssociated::PressureIteration {
+            let phi = m.friction_angle.to_radians();
+            let psi = m.dilation_angle.map_or(0.0, f64::to_radians);
+            let unit = if psi == 0.0 {
+                MohrCoulomb::tresca(1.0)
+            } else {
+                MohrCoulomb::new(1.0, psi)
+            };
             return Self {
-                dissipation: MohrCoulomb::tresca(1.0).dissipation_form(),
+                dissipation: unit.dissipation_form(),
                 density: m.density,
-                pressure_dependent: Some((m.cohesion, m.friction_angle.to_radians())),
+                pressure_dependent: Some((m.cohesion, phi, psi)),
             };
         }
         Self {
@@ -62,17 +73,67 @@ impl MaterialForm {
         }
     }
 
-    /// Strength `k` at a stress point with lagged mean stress `p` (tension
-    /// positive), for pressure-dependent materials.
+    /// Scale of the unit dissipation form at a stress point with lagged
+    /// mean stress `p` (tension positive), for pressure-dependent
+    /// materials: `k = max(0, c·cosφ − p·sinφ)` for ψ = 0, the ψ-cone's
+    /// cohesion `c̃ = max(0, (k + p·sinψ)/cosψ)` (zero where `k` is) otherwise.
     pub fn strength(&self, p: f64) -> Option<f64> {
-        self.pressure_dependent
-            .map(|(c, phi)| (c * phi.cos() - p * phi.sin()).max(0.0))
+        self.pressure_dependent.map(|(c, phi, psi)| {
+            let k = (c * phi.cos() - p * phi.sin()).max(0.0);
+            if psi == 0.0 || k == 0.0 {
+                k
+            } else {
+                ((k + p * psi.sin()) / psi.cos()).max(0.0)
+            }
+        })
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The ψ-cone of a stress point passes through the φ-cone's yield
+    /// point at the lagged mean stress, and is the φ-cone itself for ψ = φ.
+    #[test]
+    fn psi_cone_passes_through_the_lagged_yield_point() {
+        let toml = |psi: f64| Material {
+            name: "sand".into(),
+            model: Model::MohrCoulomb,
+            cohesion: 2.0,
+            friction_angle: 30.0,
+            dilation_angle: Some(psi),
+            nonassociated: NonAssociated::PressureIteration,
+            density: 1.0,
+        };
+        let phi_cone = MohrCoulomb::new(2.0, 30f64.to_radians());
+        for psi in [0.0, 5.0, 15.0, 30.0] {
+            let form = MaterialForm::new(&toml(psi));
+            for p in [-40.0, -3.0, 0.0, 1.0] {
+                let c = form.strength(p).unwrap();
+                // Yield point on the φ-cone at mean stress p: radius k(p).
+                let k = 2.0 * 30f64.to_radians().cos() - p * 30f64.to_radians().sin();
+                if k <= 0.0 {
+                    assert_eq!(c, 0.0);
+                    continue;
+                }
+                let sigma = [p + k, p - k, 0.0];
+                assert!(phi_cone.yield_function(&sigma).abs() < 1e-12);
+                let psi_cone = if psi == 0.0 {
+                    MohrCoulomb::tresca(c)
+                } else {
+                    MohrCoulomb::new(c, psi.to_radians())
+                };
+                let f = psi_cone.yield_function(&sigma);
+                assert!(f.abs() < 1e-12, "ψ = {psi}, p = {p}: F = {f}");
+            }
+        }
+        // ψ = φ: the ψ-cone's cohesion is c whatever p.
+        let form = MaterialForm::new(&toml(30.0));
+        for p in [-40.0, -3.0, 0.0, 1.0] {
+            assert!((form.strength(p).unwrap() - 2.0).abs() < 1e-12);
+        }
+    }
 
     #[test]
     fn davis_reduction_matches_its_formula_and_limits() {

@@ -205,14 +205,7 @@ pub fn assemble_elements(
         let cols = 2 * nodes;
         for k in 0..points {
             let ebar = &ops[k * 3 * cols..(k + 1) * 3 * cols];
-            // Pressure-dependent strength: the stress point's vertex (T6)
-            // or the element's mean (T3) lagged pressure.
-            let p = if points == 1 {
-                e.key.iter().map(|&i| pressure(i)).sum::<f64>() / 3.0
-            } else {
-                pressure(e.key[k])
-            };
-            let strength = form.strength(p);
+            let strength = form.strength(stress_point_pressure(e, k, points, pressure));
             assemble_point(
                 &mut out,
                 e,
@@ -226,6 +219,21 @@ pub fn assemble_elements(
         lumped_terms(&mut out, e, nodes, area, form.density, params);
     }
     out
+}
+
+/// Lagged pressure of stress point `k` of an element with `points` stress
+/// points: its vertex's (T6) or the mean of the element's vertices (T3).
+pub fn stress_point_pressure(
+    e: &Element,
+    k: usize,
+    points: usize,
+    pressure: &(dyn Fn(u64) -> f64 + Sync),
+) -> f64 {
+    if points == 1 {
+        e.key.iter().map(|&i| pressure(i)).sum::<f64>() / 3.0
+    } else {
+        pressure(e.key[k])
+    }
 }
 
 /// Length of the buffer for [`stress_point_operators`].
@@ -293,12 +301,14 @@ fn assemble_point(
         }
         row0 += cone.dim();
     }
-    // Objective on the strain rate itself: dᵀ Ē v.
+    // Objective on the strain rate itself: dᵀ Ē v (scaled by the point's
+    // strength for pressure-dependent materials).
     if form.objective_e.iter().any(|&d| d != 0.0) {
         for c in 0..cols {
             let q: f64 = (0..nsym)
                 .map(|i| form.objective_e[i] * ebar[i * cols + c])
                 .sum();
+            let q = strength.map_or(q, |k| k * q);
             if q != 0.0 {
                 out.cols.push(ColTerm {
                     col: ColKey::Vel(e.nodes[c / 2], (c % 2) as u8),

@@ -228,9 +228,10 @@ pub enum NonAssociated {
     /// Davis's reduction: associated flow with reduced (c*, φ*).
     #[default]
     Davis,
-    /// ψ = 0 only: incompressible flow with the pressure-dependent strength
-    /// `k = c·cosφ − p·sinφ`, `p` the mean stress of the previous iterate
-    /// (Krabbenhoft et al.): each step is solved as a Tresca problem and
+    /// Flow by the Mohr–Coulomb cone of angle ψ through each stress point's
+    /// yield point at `p`, the mean stress of the previous iterate
+    /// (Krabbenhoft et al.): strength `k = c·cosφ − p·sinφ`, and for ψ = 0
+    /// incompressible flow (a Tresca problem of strength `k`). Each step is
     /// re-solved with the updated pressure until it changes by < 1 %.
     PressureIteration,
 }

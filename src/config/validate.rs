@@ -273,10 +273,10 @@ impl<'a> Checker<'a> {
         }
         if m.nonassociated == crate::config::NonAssociated::PressureIteration {
             self.require(
-                m.dilation_angle == Some(0.0) && phi > 0.0,
+                m.dilation_angle.is_some() && phi > 0.0,
                 &format!("{at}.nonassociated"),
-                || "nonassociated = \"pressure-iteration\" needs friction_angle > 0 and dilation_angle = 0".into(),
-                "set dilation_angle = 0.0, or use nonassociated = \"davis\"",
+                || "nonassociated = \"pressure-iteration\" needs friction_angle > 0 and a dilation_angle (0 ≤ ψ ≤ φ)".into(),
+                "set dilation_angle (for example 0.0), or use nonassociated = \"davis\"",
             );
         }
         self.require(
