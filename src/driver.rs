@@ -1,7 +1,7 @@
 //! The time loop: `partition → remesh → assemble → solve → update → output`.
 
 use crate::assembly::{
-    assemble_elements, lumped_fraction, stress_point_operators, stress_point_pressure, ColKey,
+    assemble_elements, lumped_fraction, stress_point_operators, stress_point_value, ColKey,
     MaterialForm, PartAssembly, RowKey, StepParams, OPS_LEN,
 };
 use crate::config::{ElementKind, Mode, Scene};
@@ -59,6 +59,10 @@ pub struct State {
     /// The last step's triangles (for `mesh.alpha_keep`; empty otherwise).
     #[serde(default)]
     pub mesh: Vec<[u64; 3]>,
+    /// Accumulated plastic shear strain `∫ γ̇ dt` of each particle, with
+    /// `γ̇ = ‖(ε̇x − ε̇y, 2ε̇xy)‖` (all flow of a rigid-plastic body is plastic).
+    #[serde(default)]
+    pub plastic_strain: Vec<f64>,
 }
 
 impl State {
@@ -73,6 +77,7 @@ impl State {
                 )
             })
             .collect();
+        let particles_len = particles.len();
         State {
             pressure: vec![0.0; particles.len()],
             spacing,
@@ -85,6 +90,7 @@ impl State {
             time: 0.0,
             step: 0,
             mesh: Vec::new(),
+            plastic_strain: vec![0.0; particles_len],
         }
     }
 }
@@ -221,7 +227,15 @@ pub fn prepare(
         .collect();
     let mut assemblies: Vec<PartAssembly> = part_elems
         .par_iter()
-        .map(|e| assemble_elements(e, &forms, &params, &|id| pressure[id as usize]))
+        .map(|e| {
+            assemble_elements(e, &forms, &params, &|id| pressure[id as usize], &|id| {
+                state
+                    .plastic_strain
+                    .get(id as usize)
+                    .copied()
+                    .unwrap_or(0.0)
+            })
+        })
         .collect();
 
     let mut own_triangles: Vec<[u64; 3]> = part_tris.into_iter().flatten().collect();
@@ -397,6 +411,11 @@ pub struct StepResult {
     pub pressure_iterations: u32,
     /// Stress at each particle (see [`particle_stress`]).
     pub particle_stress: Vec<[f64; 3]>,
+    /// Strain rate `(ε̇x, ε̇y, ε̇xy)` per element stress point.
+    pub strain_rate: Vec<[f64; 3]>,
+    /// Strain rate at each particle: the mean over the stress points it
+    /// carries, as [`particle_stress`].
+    pub particle_strain_rate: Vec<[f64; 3]>,
 }
 
 /// Reads velocities, stresses, dissipation and body forces from a solution.
@@ -435,9 +454,16 @@ pub fn extract(
     let mut energy = EnergyBudget::default();
     let inertia = scene.mode == Mode::Dynamic;
     let lagged = |id: u64| pressure.get(id as usize).copied().unwrap_or(0.0);
+    let plastic = |id: u64| {
+        state
+            .plastic_strain
+            .get(id as usize)
+            .copied()
+            .unwrap_or(0.0)
+    };
+    let mut strain_rate = Vec::with_capacity(prep.elements.len() * points);
     for e in &prep.elements {
         let material = &forms[e.body as usize];
-        let form = &material.dissipation;
         let (nodes, _, area) = stress_point_operators(e, scene.mesh.element, &mut ops);
         let v: Vec<f64> = e.nodes[..nodes]
             .iter()
@@ -453,25 +479,35 @@ pub fn extract(
         // Plastic power: Σ_k σ_k · Ē_k v (the dissipation at the optimum).
         let mut d = 0.0;
         for k in 0..points {
+            let (form, scale) = material.point_form(
+                stress_point_value(e, k, points, &lagged),
+                stress_point_value(e, k, points, &plastic),
+            );
             let mut z = Vec::with_capacity(form.rows());
             for sub in 0..form.cones.len() as u8 {
                 z.extend(z_of(RowKey::Stress(e.key, k as u8, sub)).unwrap_or_default());
             }
             let mut s = [0.0; 3];
-            stress_from_multipliers::<D2>(form, &z, &mut s);
+            stress_from_multipliers::<D2>(&form, &z, &mut s);
             // A pressure-dependent point's objective dᵀĒv was scaled by its
             // strength: so is the d in σ = d − Gᵀz.
-            let p_lag = stress_point_pressure(e, k, points, &lagged);
-            if let Some(scale) = material.strength(p_lag) {
+            if let Some(scale) = scale {
                 for (si, di) in s.iter_mut().zip(&form.objective_e) {
                     *si += (scale - 1.0) * di;
                 }
             }
             let ebar = &ops[k * 3 * cols..(k + 1) * 3 * cols];
+            // Ē_k v = ∫ λ_k ε̇ (T6; ∫ λ_k = A/3) or ∫ ε̇ (T3): the point's
+            // mean strain rate, Mandel order.
+            let weight = area / points as f64;
+            let mut rate = [0.0; 3];
             for (i, si) in s.iter().enumerate() {
-                d += si * (0..cols).map(|c| ebar[i * cols + c] * v[c]).sum::<f64>();
+                let ev = (0..cols).map(|c| ebar[i * cols + c] * v[c]).sum::<f64>();
+                d += si * ev;
+                rate[i] = ev / weight;
             }
             stress.push([s[0], s[1], s[2] * std::f64::consts::FRAC_1_SQRT_2]);
+            strain_rate.push([rate[0], rate[1], rate[2] * std::f64::consts::FRAC_1_SQRT_2]);
         }
         dissipation.push(d);
     }
@@ -521,6 +557,8 @@ pub fn extract(
         pressure: Vec::new(),
         pressure_iterations: 1,
         particle_stress: Vec::new(),
+        strain_rate,
+        particle_strain_rate: Vec::new(),
     }
 }
 
@@ -564,6 +602,14 @@ pub fn update(scene: &Scene, state: &mut State, prep: &Prepared, res: &StepResul
         r.set_time(state.time + dt, scene.time.dt);
     }
     state.pressure.clone_from(&res.pressure);
+    state.plastic_strain.resize(state.particles.len(), 0.0);
+    for (g, r) in state
+        .plastic_strain
+        .iter_mut()
+        .zip(&res.particle_strain_rate)
+    {
+        *g += dt * (r[0] - r[1]).hypot(2.0 * r[2]);
+    }
     if scene.mesh.alpha_keep() > scene.mesh.alpha {
         state.mesh.clone_from(&prep.triangles);
     }
@@ -683,7 +729,8 @@ fn solve_on_root(
         match solve(&prep.program, &scene.solver) {
             Ok(sol) => {
                 let mut res = extract(scene, state, prep, &sol, dt, pressure);
-                res.particle_stress = particle_stress(scene, prep, &res);
+                res.particle_stress = particle_mean(scene, prep, &res.stress);
+                res.particle_strain_rate = particle_mean(scene, prep, &res.strain_rate);
                 Outcome::Solved(Box::new(res))
             }
             Err(e) => {
@@ -807,6 +854,12 @@ pub const MAX_PRESSURE_ITERATIONS: u32 = 6;
 /// it carries (T6: element vertices; T3: the element's one point); zero for
 /// particles in no element.
 pub fn particle_stress(scene: &Scene, prep: &Prepared, res: &StepResult) -> Vec<[f64; 3]> {
+    particle_mean(scene, prep, &res.stress)
+}
+
+/// A per-stress-point field (3 per T6, 1 per T3) averaged at each particle
+/// over the stress points it carries; zero for particles in no element.
+pub fn particle_mean(scene: &Scene, prep: &Prepared, field: &[[f64; 3]]) -> Vec<[f64; 3]> {
     let n = prep.h.len();
     let points = if scene.mesh.element == ElementKind::T6 {
         3
@@ -817,7 +870,7 @@ pub fn particle_stress(scene: &Scene, prep: &Prepared, res: &StepResult) -> Vec<
     let mut cnt = vec![0.0; n];
     for (ei, e) in prep.elements.iter().enumerate() {
         for (k, &id) in e.key.iter().enumerate() {
-            let s = res.stress[ei * points + if points == 3 { k } else { 0 }];
+            let s = field[ei * points + if points == 3 { k } else { 0 }];
             for c in 0..3 {
                 sum[id as usize][c] += s[c];
             }
@@ -1138,12 +1191,15 @@ pub fn run(
 
 /// Point arrays of the soil output for the particles `points` (indices):
 /// velocity (padded to 3), stress `(σx, σy, τxy)`, pressure `−(σx+σy)/2`,
-/// body index.
+/// body index, strain rate `(ε̇x, ε̇y, ε̇xy)`, accumulated plastic shear
+/// strain.
 struct SoilArrays {
     vel: Vec<f64>,
     stress: Vec<f64>,
     pressure: Vec<f64>,
     body: Vec<f64>,
+    strain_rate: Vec<f64>,
+    plastic: Vec<f64>,
 }
 
 impl SoilArrays {
@@ -1160,10 +1216,18 @@ impl SoilArrays {
                 .iter()
                 .map(|&i| state.particles.body[i] as f64)
                 .collect(),
+            strain_rate: points
+                .iter()
+                .flat_map(|&i| res.particle_strain_rate.get(i).copied().unwrap_or_default())
+                .collect(),
+            plastic: points
+                .iter()
+                .map(|&i| state.plastic_strain.get(i).copied().unwrap_or(0.0))
+                .collect(),
         }
     }
 
-    fn fields(&self) -> [Field<'_>; 4] {
+    fn fields(&self) -> [Field<'_>; 6] {
         [
             Field {
                 name: "velocity",
@@ -1184,6 +1248,16 @@ impl SoilArrays {
                 name: "body",
                 components: 1,
                 data: &self.body,
+            },
+            Field {
+                name: "strain_rate_xx_yy_xy",
+                components: 3,
+                data: &self.strain_rate,
+            },
+            Field {
+                name: "plastic_shear_strain",
+                components: 1,
+                data: &self.plastic,
             },
         ]
     }
@@ -1280,12 +1354,14 @@ fn write_step_pieces(
             res.dissipation[k] / triangle_area(a, b, c)
         })
         .collect();
-    let [f0, f1, f2, f3] = soil.fields();
+    let [f0, f1, f2, f3, f4, f5] = soil.fields();
     let fields = [
         f0,
         f1,
         f2,
         f3,
+        f4,
+        f5,
         Field {
             name: "particle_id",
             components: 1,

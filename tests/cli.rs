@@ -135,6 +135,11 @@ fn rigid_body_motion_errors_name_their_key() {
         ),
         ("velocity_and_table", "rigid_bodies[0].velocity", "not both"),
         (
+            "dilatancy_strain_davis",
+            "materials[0].dilatancy_strain",
+            "pressure-iteration",
+        ),
+        (
             "prescribed_with_mass",
             "rigid_bodies[0].mass",
             "free rigid bodies only",

@@ -2,6 +2,7 @@
 
 use crate::config::{Material, Model, NonAssociated};
 use pfem_kernels::{DissipationForm, DruckerPrager, MohrCoulomb, YieldCone, D2};
+use std::borrow::Cow;
 
 /// What the assembly needs of a material.
 #[derive(Debug, Clone, PartialEq)]
@@ -18,6 +19,8 @@ pub struct MaterialForm {
     /// `k(p)`). The dissipation form is that of cohesion 1, scaled per
     /// stress point by [`MaterialForm::strength`].
     pub pressure_dependent: Option<(f64, f64, f64)>,
+    /// Plastic shear strain over which ψ falls linearly to 0, if it does.
+    pub dilatancy_strain: Option<f64>,
 }
 
 /// Davis's reduction for non-associated flow (dilation angle ψ < φ):
@@ -64,12 +67,45 @@ impl MaterialForm {
                 dissipation: unit.dissipation_form(),
                 density: m.density,
                 pressure_dependent: Some((m.cohesion, phi, psi)),
+                dilatancy_strain: m.dilatancy_strain,
             };
         }
         Self {
             dissipation: yield_cone(m).dissipation_form(),
             density: m.density,
             pressure_dependent: None,
+            dilatancy_strain: None,
+        }
+    }
+
+    /// Dilation angle (radians) at accumulated plastic shear strain `gp`:
+    /// `ψ·max(0, 1 − gp/γ_c)` with a dilatancy strain, ψ without; `None`
+    /// for materials that are not pressure-dependent.
+    pub fn dilation_at(&self, gp: f64) -> Option<f64> {
+        let (_, _, psi) = self.pressure_dependent?;
+        Some(match self.dilatancy_strain {
+            Some(gc) => psi * (1.0 - gp / gc).max(0.0),
+            None => psi,
+        })
+    }
+
+    /// The unit dissipation form and the strength at a stress point with
+    /// lagged mean stress `p` and plastic shear strain `gp`: the
+    /// material's own form, unless its dilation angle depends on `gp`.
+    pub fn point_form(&self, p: f64, gp: f64) -> (Cow<'_, DissipationForm>, Option<f64>) {
+        match (self.dilatancy_strain, self.dilation_at(gp)) {
+            (Some(_), Some(psi)) => {
+                let unit = if psi == 0.0 {
+                    MohrCoulomb::tresca(1.0)
+                } else {
+                    MohrCoulomb::new(1.0, psi)
+                };
+                (
+                    Cow::Owned(unit.dissipation_form()),
+                    self.strength_with(p, psi),
+                )
+            }
+            _ => (Cow::Borrowed(&self.dissipation), self.strength(p)),
         }
     }
 
@@ -78,7 +114,13 @@ impl MaterialForm {
     /// materials: `k = max(0, c·cosφ − p·sinφ)` for ψ = 0, the ψ-cone's
     /// cohesion `c̃ = max(0, (k + p·sinψ)/cosψ)` (zero where `k` is) otherwise.
     pub fn strength(&self, p: f64) -> Option<f64> {
-        self.pressure_dependent.map(|(c, phi, psi)| {
+        let (_, _, psi) = self.pressure_dependent?;
+        self.strength_with(p, psi)
+    }
+
+    /// [`MaterialForm::strength`] for the ψ-cone of angle `psi`.
+    fn strength_with(&self, p: f64, psi: f64) -> Option<f64> {
+        self.pressure_dependent.map(|(c, phi, _)| {
             let k = (c * phi.cos() - p * phi.sin()).max(0.0);
             if psi == 0.0 || k == 0.0 {
                 k
@@ -104,6 +146,7 @@ mod tests {
             friction_angle: 30.0,
             dilation_angle: Some(psi),
             nonassociated: NonAssociated::PressureIteration,
+            dilatancy_strain: None,
             density: 1.0,
         };
         let phi_cone = MohrCoulomb::new(2.0, 30f64.to_radians());

@@ -188,13 +188,15 @@ pub struct StepParams {
 ///
 /// `materials[body]` gives each body's dissipation form and density.
 ///
-/// `pressure(id)` is the lagged mean stress at particle `id`, read by
+/// `pressure(id)` is the lagged mean stress and `plastic(id)` the
+/// accumulated plastic shear strain at particle `id`, read by
 /// pressure-dependent (non-associated) materials only.
 pub fn assemble_elements(
     elements: &[Element],
     materials: &[MaterialForm],
     params: &StepParams,
     pressure: &(dyn Fn(u64) -> f64 + Sync),
+    plastic: &(dyn Fn(u64) -> f64 + Sync),
 ) -> PartAssembly {
     let mut out = PartAssembly::default();
     let mut ops = [0.0; OPS_LEN];
@@ -205,34 +207,30 @@ pub fn assemble_elements(
         let cols = 2 * nodes;
         for k in 0..points {
             let ebar = &ops[k * 3 * cols..(k + 1) * 3 * cols];
-            let strength = form.strength(stress_point_pressure(e, k, points, pressure));
-            assemble_point(
-                &mut out,
-                e,
-                k as u8,
-                ebar,
-                cols,
-                &form.dissipation,
-                strength,
+            let (point_form, strength) = form.point_form(
+                stress_point_value(e, k, points, pressure),
+                stress_point_value(e, k, points, plastic),
             );
+            assemble_point(&mut out, e, k as u8, ebar, cols, &point_form, strength);
         }
         lumped_terms(&mut out, e, nodes, area, form.density, params);
     }
     out
 }
 
-/// Lagged pressure of stress point `k` of an element with `points` stress
-/// points: its vertex's (T6) or the mean of the element's vertices (T3).
-pub fn stress_point_pressure(
+/// A particle field (lagged pressure, plastic strain) at stress point `k`
+/// of an element with `points` stress points: its vertex's value (T6) or
+/// the mean of the element's vertices (T3).
+pub fn stress_point_value(
     e: &Element,
     k: usize,
     points: usize,
-    pressure: &(dyn Fn(u64) -> f64 + Sync),
+    value: &(dyn Fn(u64) -> f64 + Sync),
 ) -> f64 {
     if points == 1 {
-        e.key.iter().map(|&i| pressure(i)).sum::<f64>() / 3.0
+        e.key.iter().map(|&i| value(i)).sum::<f64>() / 3.0
     } else {
-        pressure(e.key[k])
+        value(e.key[k])
     }
 }
 

@@ -216,6 +216,12 @@ pub struct Material {
     /// How a dilation angle ψ < φ is handled.
     #[serde(default)]
     pub nonassociated: NonAssociated,
+    /// Plastic shear strain γ_c over which the dilation angle falls
+    /// linearly from ψ to 0 (the critical state): ψ(γp) = ψ·max(0, 1 − γp/γ_c),
+    /// γp the particle's accumulated plastic shear strain. Pressure
+    /// iteration only; without it ψ stays constant.
+    #[serde(default)]
+    pub dilatancy_strain: Option<f64>,
     /// Density ρ in kg/m³ (≥ 0; > 0 in dynamic mode).
     #[serde(default)]
     pub density: f64,

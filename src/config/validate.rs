@@ -279,6 +279,21 @@ impl<'a> Checker<'a> {
                 "set dilation_angle (for example 0.0), or use nonassociated = \"davis\"",
             );
         }
+        if let Some(gc) = m.dilatancy_strain {
+            self.require(
+                gc.is_finite() && gc > 0.0,
+                &format!("{at}.dilatancy_strain"),
+                || format!("dilatancy_strain must be a plastic shear strain > 0, got {gc}"),
+                "use a strain > 0 (for example 0.2), or remove the key to keep ψ constant",
+            );
+            self.require(
+                m.nonassociated == crate::config::NonAssociated::PressureIteration
+                    && m.dilation_angle.is_some_and(|psi| psi > 0.0),
+                &format!("{at}.dilatancy_strain"),
+                || "dilatancy_strain needs nonassociated = \"pressure-iteration\" and a dilation_angle > 0".into(),
+                "set nonassociated = \"pressure-iteration\" and dilation_angle > 0, or remove dilatancy_strain",
+            );
+        }
         self.require(
             non_negative(rho),
             &format!("{at}.density"),
