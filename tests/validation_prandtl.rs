@@ -138,3 +138,42 @@ fn pressure_iteration_with_psi_equal_phi_is_associated() {
     let row: Vec<&str> = lines.next().unwrap().split(',').collect();
     assert_eq!(row[k], "2");
 }
+
+/// The strain rate read back at every stress point obeys the flow rule the
+/// cone imposes: Tresca flows without volume change (ε̇v = 0, a zero cone),
+/// Mohr–Coulomb φ = 30° dilates at least at ε̇v = sin φ·γ̇ (γ̇ the largest
+/// engineering shear rate), and the fast-shearing points lie on that cone.
+#[test]
+fn stress_point_strain_rates_obey_the_flow_rule() {
+    for (file, phi) in [
+        ("configs/footing_tresca.toml", 0.0f64),
+        ("configs/footing_mc30.toml", 30.0),
+    ] {
+        let scene = Scene::load(Path::new(file)).unwrap();
+        let state = pfem::driver::State::new(&scene);
+        let solved = pfem::driver::solve_step(&scene, &state, 1, &pfem::parallel::Serial).unwrap();
+        let rates = &solved.res.strain_rate;
+        assert_eq!(rates.len(), 3 * solved.prep.elements.len());
+        let shear = |r: &[f64; 3]| (r[0] - r[1]).hypot(2.0 * r[2]);
+        let scale = rates.iter().map(shear).fold(0.0, f64::max);
+        assert!(scale > 0.0);
+        let s = phi.to_radians().sin();
+        let mut tight = 0;
+        for r in rates {
+            let excess = r[0] + r[1] - s * shear(r);
+            assert!(excess >= -1e-6 * scale, "{file}: ε̇v − sinφ·γ̇ = {excess:e}");
+            if phi == 0.0 {
+                assert!(
+                    (r[0] + r[1]).abs() <= 1e-6 * scale,
+                    "{file}: ε̇v = {:e}",
+                    r[0] + r[1]
+                );
+            }
+            if shear(r) > 0.1 * scale && excess <= 1e-6 * scale {
+                tight += 1;
+            }
+        }
+        println!("{file}: {tight} of {} points flow on the cone", rates.len());
+        assert!(tight > 0, "{file}: no stress point flows on the cone");
+    }
+}
