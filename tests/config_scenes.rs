@@ -68,6 +68,7 @@ const BAD: &[(&str, &str)] = &[
     ("refine_coarser", "bodies[0].refine[0].spacing"),
     ("dynamic_no_density", "materials[0].density"),
     ("dilation_above_friction", "materials[0].dilation_angle"),
+    ("dilatancy_strain_davis", "materials[0].dilatancy_strain"),
     ("duplicate_name", "rigid_bodies[0].name"),
     ("bearing_capacity_unknown", "report.bearing_capacity"),
     ("bearing_capacity_fixed", "report.bearing_capacity"),
