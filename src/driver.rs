@@ -66,6 +66,12 @@ pub struct State {
 }
 
 impl State {
+    /// Accumulated plastic shear strain of particle `id` (0 in a checkpoint
+    /// written before the field existed).
+    pub fn plastic_strain_of(&self, id: u64) -> f64 {
+        self.plastic_strain.get(id as usize).copied().unwrap_or(0.0)
+    }
+
     /// The initial state of a scene.
     pub fn new(scene: &Scene) -> Self {
         let particles = fill_bodies(scene);
@@ -77,9 +83,9 @@ impl State {
                 )
             })
             .collect();
-        let particles_len = particles.len();
         State {
             pressure: vec![0.0; particles.len()],
+            plastic_strain: vec![0.0; particles.len()],
             spacing,
             particles,
             rigid: scene
@@ -90,7 +96,6 @@ impl State {
             time: 0.0,
             step: 0,
             mesh: Vec::new(),
-            plastic_strain: vec![0.0; particles_len],
         }
     }
 }
@@ -229,11 +234,7 @@ pub fn prepare(
         .par_iter()
         .map(|e| {
             assemble_elements(e, &forms, &params, &|id| pressure[id as usize], &|id| {
-                state
-                    .plastic_strain
-                    .get(id as usize)
-                    .copied()
-                    .unwrap_or(0.0)
+                state.plastic_strain_of(id)
             })
         })
         .collect();
@@ -409,12 +410,12 @@ pub struct StepResult {
     pub pressure: Vec<f64>,
     /// Solves of the pressure iteration (1 without non-associated materials).
     pub pressure_iterations: u32,
-    /// Stress at each particle (see [`particle_stress`]).
+    /// Stress at each particle (see [`particle_mean`]).
     pub particle_stress: Vec<[f64; 3]>,
     /// Strain rate `(ε̇x, ε̇y, ε̇xy)` per element stress point.
     pub strain_rate: Vec<[f64; 3]>,
     /// Strain rate at each particle: the mean over the stress points it
-    /// carries, as [`particle_stress`].
+    /// carries (see [`particle_mean`]).
     pub particle_strain_rate: Vec<[f64; 3]>,
 }
 
@@ -454,13 +455,7 @@ pub fn extract(
     let mut energy = EnergyBudget::default();
     let inertia = scene.mode == Mode::Dynamic;
     let lagged = |id: u64| pressure.get(id as usize).copied().unwrap_or(0.0);
-    let plastic = |id: u64| {
-        state
-            .plastic_strain
-            .get(id as usize)
-            .copied()
-            .unwrap_or(0.0)
-    };
+    let plastic = |id: u64| state.plastic_strain_of(id);
     let mut strain_rate = Vec::with_capacity(prep.elements.len() * points);
     for e in &prep.elements {
         let material = &forms[e.body as usize];
@@ -850,15 +845,9 @@ pub fn solve_step(
 /// Most solves per step of the pressure iteration.
 pub const MAX_PRESSURE_ITERATIONS: u32 = 6;
 
-/// Stress `(σx, σy, τxy)` at each particle: the mean over the stress points
-/// it carries (T6: element vertices; T3: the element's one point); zero for
-/// particles in no element.
-pub fn particle_stress(scene: &Scene, prep: &Prepared, res: &StepResult) -> Vec<[f64; 3]> {
-    particle_mean(scene, prep, &res.stress)
-}
-
 /// A per-stress-point field (3 per T6, 1 per T3) averaged at each particle
-/// over the stress points it carries; zero for particles in no element.
+/// over the stress points it carries (T6: element vertices; T3: the
+/// element's one point); zero for particles in no element.
 pub fn particle_mean(scene: &Scene, prep: &Prepared, field: &[[f64; 3]]) -> Vec<[f64; 3]> {
     let n = prep.h.len();
     let points = if scene.mesh.element == ElementKind::T6 {
@@ -890,7 +879,7 @@ pub fn particle_mean(scene: &Scene, prep: &Prepared, field: &[[f64; 3]]) -> Vec<
 }
 
 /// Mean in-plane stress `(σx + σy)/2` (tension positive) of each
-/// particle's stress (from [`particle_stress`]).
+/// particle's stress (from [`particle_mean`]).
 pub fn mean_stress(stress: &[[f64; 3]]) -> Vec<f64> {
     stress.iter().map(|s| 0.5 * (s[0] + s[1])).collect()
 }
@@ -1222,7 +1211,7 @@ impl SoilArrays {
                 .collect(),
             plastic: points
                 .iter()
-                .map(|&i| state.plastic_strain.get(i).copied().unwrap_or(0.0))
+                .map(|&i| state.plastic_strain_of(i as u64))
                 .collect(),
         }
     }

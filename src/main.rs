@@ -157,24 +157,32 @@ fn check(path: PathBuf, comm: &dyn Comm) -> Result<(), pfem::Error> {
     let state = State::new(&scene);
     let prep = driver::prepare(&scene, &state, 1, scene.time.dt, &state.pressure, &Serial);
     let p = &prep.program;
-    use std::fmt::Write as _;
-    let mut text = String::new();
-    writeln!(text, "scene       {} ({})", scene.name, path.display())
-        .expect("formatting into a String");
-    writeln!(
-        text,
-        "mode        {:?}, element {:?}, {} step(s) of dt = {}",
-        scene.mode, scene.mesh.element, scene.time.steps, scene.time.dt
-    )
-    .expect("formatting into a String");
-    writeln!(text, "particles   {}", state.particles.len()).expect("formatting into a String");
-    writeln!(text, "elements    {}", prep.elements.len()).expect("formatting into a String");
-    writeln!(text, "contacts    {}", prep.contacts.len()).expect("formatting into a String");
-    writeln!(text, "cones       {} blocks", p.cones.len()).expect("formatting into a String");
-    writeln!(text, "unknowns    {}", p.n()).expect("formatting into a String");
-    writeln!(text, "rows        {}", p.m()).expect("formatting into a String");
-    writeln!(text, "nonzeros    {}", p.nnz()).expect("formatting into a String");
-    writeln!(text, "area        {}", prep.area).expect("formatting into a String");
+    let text = format!(
+        "scene       {} ({})\n\
+         mode        {:?}, element {:?}, {} step(s) of dt = {}\n\
+         particles   {}\n\
+         elements    {}\n\
+         contacts    {}\n\
+         cones       {} blocks\n\
+         unknowns    {}\n\
+         rows        {}\n\
+         nonzeros    {}\n\
+         area        {}\n",
+        scene.name,
+        path.display(),
+        scene.mode,
+        scene.mesh.element,
+        scene.time.steps,
+        scene.time.dt,
+        state.particles.len(),
+        prep.elements.len(),
+        prep.contacts.len(),
+        p.cones.len(),
+        p.n(),
+        p.m(),
+        p.nnz(),
+        prep.area,
+    );
     // `pfem check … | head` closes the pipe early: not an error of the scene.
     let mut out = std::io::stdout().lock();
     match std::io::Write::write_all(&mut out, text.as_bytes()) {

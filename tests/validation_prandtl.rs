@@ -6,6 +6,8 @@
 //!   (configs/footing_mc30.toml);
 //! - the error shrinks as the particles near the footing corners are refined.
 
+mod common;
+
 use pfem::config::Scene;
 use pfem::driver::{run, RunOptions};
 use std::path::{Path, PathBuf};
@@ -128,15 +130,12 @@ fn pressure_iteration_with_psi_equal_phi_is_associated() {
     );
     // The strength does not depend on the pressure: the second solve
     // confirms the first.
-    let history = std::fs::read_to_string(out.join("history.csv")).unwrap();
-    let mut lines = history.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let (header, rows) = common::read_history(&out.join("history.csv"));
     let k = header
         .iter()
-        .position(|c| *c == "pressure_iterations")
+        .position(|c| c == "pressure_iterations")
         .unwrap();
-    let row: Vec<&str> = lines.next().unwrap().split(',').collect();
-    assert_eq!(row[k], "2");
+    assert_eq!(rows[0][k], "2");
 }
 
 /// The strain rate read back at every stress point obeys the flow rule the
