@@ -791,7 +791,7 @@ pub fn solve_step(
             if !lagged {
                 break;
             }
-            let next = mean_stress(&res.particle_stress);
+            let next = lagged_pressure(scene, &prep, &res.stress);
             let scale = next.iter().fold(0.0f64, |m, p| m.max(p.abs())).max(1e-300);
             let change = next
                 .iter()
@@ -875,6 +875,43 @@ pub fn particle_mean(scene: &Scene, prep: &Prepared, field: &[[f64; 3]]) -> Vec<
                 [0.0; 3]
             }
         })
+        .collect()
+}
+
+/// The lagged mean stress of the pressure iteration at each particle: the
+/// area-weighted mean, over the particle's elements, of each element's mean
+/// of `(σx + σy)/2` over its stress points; zero for particles in no element.
+///
+/// Element means rather than the vertex values of [`particle_mean`]: a
+/// stress point's own mean stress is poorly determined where the point is
+/// rigid or sits on a contact corner (the toe of a column on a rough floor
+/// swung between ±4·10⁴ Pa, twenty times the geostatic stress, from one
+/// pass to the next), and fed back as strength it kept the iteration from
+/// converging.
+pub fn lagged_pressure(scene: &Scene, prep: &Prepared, stress: &[[f64; 3]]) -> Vec<f64> {
+    let n = prep.h.len();
+    let points = if scene.mesh.element == ElementKind::T6 {
+        3
+    } else {
+        1
+    };
+    let mut sum = vec![0.0; n];
+    let mut weight = vec![0.0; n];
+    for (ei, e) in prep.elements.iter().enumerate() {
+        let area = element_area(e);
+        let mean = stress[ei * points..(ei + 1) * points]
+            .iter()
+            .map(|s| 0.5 * (s[0] + s[1]))
+            .sum::<f64>()
+            / points as f64;
+        for &id in &e.key {
+            sum[id as usize] += area * mean;
+            weight[id as usize] += area;
+        }
+    }
+    sum.iter()
+        .zip(&weight)
+        .map(|(s, &w)| if w > 0.0 { s / w } else { 0.0 })
         .collect()
 }
 

@@ -1,7 +1,7 @@
 //! Materials as the assembly sees them: a dissipation form and a density.
 
 use crate::config::{Material, Model, NonAssociated};
-use pfem_kernels::{DissipationForm, DruckerPrager, MohrCoulomb, YieldCone, D2};
+use pfem_kernels::{DissipationForm, DruckerPrager, MohrCoulomb, TrescaCutoff, YieldCone, D2};
 use std::borrow::Cow;
 
 /// What the assembly needs of a material.
@@ -15,9 +15,14 @@ pub struct MaterialForm {
     /// Each stress point flows by the Mohr–Coulomb cone of angle ψ that
     /// passes through its yield point at the lagged mean stress `p`: with
     /// `k(p) = c·cosφ − p·sinφ`, that cone's cohesion is
-    /// `c̃ = (k(p) + p·sinψ)/cosψ` (ψ = 0: Tresca's form with strength
-    /// `k(p)`). The dissipation form is that of cohesion 1, scaled per
-    /// stress point by [`MaterialForm::strength`].
+    /// `c̃ = (k(p) + p·sinψ)/cosψ`. At ψ = 0 (and φ > 0) it is Tresca's
+    /// cylinder of strength `k(p)` capped by the tension cut-off at the
+    /// φ-cone's apex, `p ≤ c·cotφ` ([`TrescaCutoff`]): no stress beyond the
+    /// apex is admissible, so the material opens there instead of holding
+    /// tension by incompressibility. The dissipation form is that of
+    /// cohesion (strength) 1, scaled per stress point by
+    /// [`MaterialForm::strength`]; a cohesive cut-off, whose `p_t·ε̇v`
+    /// term does not scale with `k`, is built per point instead.
     pub pressure_dependent: Option<(f64, f64, f64)>,
     /// Plastic shear strain over which ψ falls linearly to 0, if it does.
     pub dilatancy_strain: Option<f64>,
@@ -52,19 +57,28 @@ pub fn yield_cone(m: &Material) -> Box<dyn YieldCone<D2>> {
     }
 }
 
+/// The flow form of cohesion 1 of a pressure-iteration stress point with
+/// dilation angle ψ: the ψ-cone, or at ψ = 0 Tresca's cylinder, capped by
+/// the cohesionless tension cut-off `p ≤ 0` where φ > 0 (see
+/// [`MaterialForm::pressure_dependent`]).
+fn unit_flow_form(phi: f64, psi: f64) -> DissipationForm {
+    if psi > 0.0 {
+        MohrCoulomb::new(1.0, psi).dissipation_form()
+    } else if phi > 0.0 {
+        TrescaCutoff::new(1.0, 0.0).dissipation_form()
+    } else {
+        MohrCoulomb::tresca(1.0).dissipation_form()
+    }
+}
+
 impl MaterialForm {
     /// The assembly's view of a material.
     pub fn new(m: &Material) -> Self {
         if m.nonassociated == NonAssociated::PressureIteration {
             let phi = m.friction_angle.to_radians();
             let psi = m.dilation_angle.map_or(0.0, f64::to_radians);
-            let unit = if psi == 0.0 {
-                MohrCoulomb::tresca(1.0)
-            } else {
-                MohrCoulomb::new(1.0, psi)
-            };
             return Self {
-                dissipation: unit.dissipation_form(),
+                dissipation: unit_flow_form(phi, psi),
                 density: m.density,
                 pressure_dependent: Some((m.cohesion, phi, psi)),
                 dilatancy_strain: m.dilatancy_strain,
@@ -93,19 +107,22 @@ impl MaterialForm {
     /// lagged mean stress `p` and plastic shear strain `gp`: the
     /// material's own form, unless its dilation angle depends on `gp`.
     pub fn point_form(&self, p: f64, gp: f64) -> (Cow<'_, DissipationForm>, Option<f64>) {
-        match (self.dilatancy_strain, self.dilation_at(gp)) {
-            (Some(_), Some(psi)) => {
-                let unit = if psi == 0.0 {
-                    MohrCoulomb::tresca(1.0)
-                } else {
-                    MohrCoulomb::new(1.0, psi)
-                };
-                (
-                    Cow::Owned(unit.dissipation_form()),
-                    self.strength_with(p, psi),
-                )
-            }
-            _ => (Cow::Borrowed(&self.dissipation), self.strength(p)),
+        let Some((c, phi, _)) = self.pressure_dependent else {
+            return (Cow::Borrowed(&self.dissipation), None);
+        };
+        let psi = self.dilation_at(gp).unwrap_or(0.0);
+        if psi == 0.0 && phi > 0.0 && c > 0.0 {
+            // The cut-off's p_t·ε̇v does not scale with k: the point's own form.
+            let k = self.strength_with(p, 0.0).unwrap_or(0.0);
+            let form = TrescaCutoff::new(k, c / phi.tan()).dissipation_form();
+            return (Cow::Owned(form), None);
+        }
+        match self.dilatancy_strain {
+            Some(_) => (
+                Cow::Owned(unit_flow_form(phi, psi)),
+                self.strength_with(p, psi),
+            ),
+            None => (Cow::Borrowed(&self.dissipation), self.strength(p)),
         }
     }
 

@@ -451,6 +451,70 @@ mod tests {
     }
 
     #[test]
+    fn tresca_cutoff_stress_form() {
+        for (k, pt, seed) in [(C, 0.0, 51), (C, 0.8, 52), (0.0, 0.0, 53)] {
+            // centre strictly inside: below the cut-off; with k = 0 the
+            // cylinder has no interior, so only k > 0 is sampled
+            if k > 0.0 {
+                check_stress_form::<D2, _>(
+                    &TrescaCutoff::new(k, pt),
+                    &[pt - 1.0, pt - 1.0, 0.0],
+                    seed,
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn tresca_cutoff_dissipation() {
+        // D(e) = k‖(ε̇x − ε̇y, γ̇)‖ + p_t ε̇v for ε̇v ≥ 0. Isochoric rates are
+        // attained at any mean stress below the cut-off; opening rates only
+        // at the corner where the cylinder meets the cut-off.
+        let mut rng = Lcg::new(54);
+        for pt in [0.0, 0.8] {
+            let cone = TrescaCutoff::new(C, pt);
+            let center = [pt - 1.0, pt - 1.0, 0.0];
+            for trial in 0..20 {
+                let (a, gm) = (rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0));
+                let ev = if trial % 2 == 0 {
+                    0.0
+                } else {
+                    rng.uniform(0.1, 2.0)
+                };
+                let e = [0.5 * (ev + a), 0.5 * (ev - a), gm / SQRT_2];
+                let g = a.hypot(gm);
+                let pm = if ev == 0.0 {
+                    pt - rng.uniform(0.0, 3.0)
+                } else {
+                    pt
+                };
+                let sig = [pm + C * a / g, pm - C * a / g, SQRT_2 * C * gm / g];
+                check_dissipation::<D2, _>(&cone, &center, &e, &[g], &sig, &mut rng);
+                assert_close(cone.dissipation(&e), C * g + pt * ev, 1e-14);
+                // compaction is not admitted
+                let shut = [e[0] - 0.5 * ev - 0.3, e[1] - 0.5 * ev - 0.3, e[2]];
+                assert_eq!(cone.dissipation(&shut), f64::INFINITY);
+            }
+        }
+    }
+
+    #[test]
+    fn tresca_cutoff_matches_tresca_below_the_cut_off() {
+        // Same shear rows as Tresca; only the volumetric row's cone differs.
+        let t = MohrCoulomb::tresca(C).dissipation_form();
+        let c = TrescaCutoff::new(C, 0.0).dissipation_form();
+        assert_eq!((t.g, t.h, t.objective), (c.g, c.h, c.objective));
+        assert_eq!(t.cones[1], c.cones[1]);
+        assert_eq!(c.cones[0], ConeKind::Nonnegative(1));
+        let e = [0.3, -0.3, 0.2];
+        assert_close(
+            TrescaCutoff::new(C, 0.0).dissipation(&e),
+            MohrCoulomb::tresca(C).dissipation(&e),
+            1e-15,
+        );
+    }
+
+    #[test]
     fn drucker_prager_stress_form() {
         let dp = DruckerPrager::new(0.2, 1.1);
         check_stress_form::<D2, _>(&dp, &[-1.0, -1.0, 0.0], 41);

@@ -107,3 +107,75 @@ impl YieldCone<D2> for MohrCoulomb {
         r - (2.0 * self.cohesion * c - (sigma[0] + sigma[1]) * s)
     }
 }
+
+/// Plane-strain Tresca cylinder capped by a tension cut-off, tension positive:
+///
+/// `√((σx − σy)² + 4τ²) ≤ 2k`  and  `(σx + σy)/2 ≤ p_t`.
+///
+/// It is the yield set a non-associated (ψ = 0) Mohr–Coulomb stress point
+/// flows by at a lagged mean stress: `k = c·cosφ − p·sinφ` there, and
+/// `p_t = c·cotφ`, the Mohr–Coulomb apex, beyond which no stress is
+/// admissible (0 for a cohesionless material, which cannot carry tension).
+/// Below the cut-off the flow is isochoric; at it the material opens freely.
+///
+/// Stress form: `s = (2p_t − σx − σy; 2k, σx − σy, 2τ) ∈ R₊ × SOC(3)`.
+///
+/// Dissipation form: `D = k·t + p_t·ε̇v` with `ε̇v ≥ 0` and
+/// `(t, ε̇x − ε̇y, γ̇xy) ∈ SOC(3)`, one auxiliary.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrescaCutoff {
+    /// Shear strength `k` (the cylinder's radius in `(σx − σy)/2, τ`), ≥ 0.
+    pub strength: f64,
+    /// Largest admissible mean stress `p_t`.
+    pub tension: f64,
+}
+
+impl TrescaCutoff {
+    /// Strength `k`, cut-off mean stress `p_t`.
+    pub fn new(strength: f64, tension: f64) -> Self {
+        Self { strength, tension }
+    }
+}
+
+impl YieldCone<D2> for TrescaCutoff {
+    fn stress_form(&self) -> StressForm {
+        StressForm {
+            a: vec![
+                1.0, 1.0, 0.0, 0.0, 0.0, 0.0, -1.0, 1.0, 0.0, 0.0, 0.0, -SQRT_2,
+            ],
+            b: vec![2.0 * self.tension, 2.0 * self.strength, 0.0, 0.0],
+            cones: vec![ConeKind::Nonnegative(1), ConeKind::SecondOrder(3)],
+        }
+    }
+
+    fn dissipation_form(&self) -> DissipationForm {
+        DissipationForm {
+            n_aux: 1,
+            objective: vec![self.strength],
+            objective_e: vec![self.tension, self.tension, 0.0],
+            g: vec![
+                1.0, 1.0, 0.0, // ε̇v ≥ 0
+                0.0, 0.0, 0.0, // t
+                1.0, -1.0, 0.0, // ε̇x − ε̇y
+                0.0, 0.0, SQRT_2, // γ̇xy
+            ],
+            h: vec![0.0, 1.0, 0.0, 0.0],
+            cones: vec![ConeKind::Nonnegative(1), ConeKind::SecondOrder(3)],
+        }
+    }
+
+    fn dissipation(&self, e: &[f64]) -> f64 {
+        let ev = e[0] + e[1];
+        let g = (e[0] - e[1]).hypot(SQRT_2 * e[2]);
+        if ev < -1e-12 * (ev.abs() + g) {
+            f64::INFINITY
+        } else {
+            self.strength * g + self.tension * ev
+        }
+    }
+
+    fn yield_function(&self, sigma: &[f64]) -> f64 {
+        let r = (sigma[0] - sigma[1]).hypot(SQRT_2 * sigma[2]);
+        (r - 2.0 * self.strength).max(sigma[0] + sigma[1] - 2.0 * self.tension)
+    }
+}
