@@ -1089,14 +1089,15 @@ pub fn run(
         timings.solve += prep.timings.solve;
         timings.output += prep.timings.output;
 
-        if acc.first_forces.is_empty() {
+        let first_step = acc.first_forces.is_empty();
+        if first_step {
             acc.first_forces = res.forces.clone();
             acc.area_initial = Some(prep.area);
         }
         acc.max_kinetic_energy = acc.max_kinetic_energy.max(res.kinetic_energy);
         acc.retries += retries as u64;
         if let Some(c) = &column {
-            if acc.failure_angle.is_none() && state.time >= c.failure_time {
+            if first_step {
                 acc.failure_angle = c.failure_angle(&state, &res);
             }
         }

@@ -61,8 +61,6 @@ pub struct ColumnReport {
     l0: f64,
     h0: f64,
     spacing: f64,
-    /// Time of the early failure-plane measurement, ½·√(H₀/g).
-    pub failure_time: f64,
     initial: Vec<[f64; 2]>,
 }
 
@@ -82,7 +80,6 @@ impl ColumnReport {
                 hi[c] = hi[c].max(q[c]);
             }
         }
-        let g = scene.gravity[0].hypot(scene.gravity[1]).max(1e-12);
         let h0 = hi[1] - lo[1];
         Some(ColumnReport {
             body,
@@ -91,27 +88,27 @@ impl ColumnReport {
             l0: hi[0] - lo[0],
             h0,
             spacing: scene.bodies[body as usize].spacing,
-            failure_time: 0.5 * (h0 / g).sqrt(),
             initial: p.pos.clone(),
         })
     }
 
-    /// Angle to the horizontal of the early failure plane: from the toe
-    /// (initial right-hand foot) to the first point of the initial top
-    /// surface that moves faster than a tenth of the fastest particle.
+    /// Angle to the horizontal of the early failure plane, from the
+    /// particles' initial positions and their speeds now: see
+    /// [`failure_plane_angle`], with moving meaning faster than a tenth of
+    /// the fastest particle. The driver measures it on the first step: the
+    /// mechanism by which the column at rest starts to collapse. (Later the
+    /// moving wedge has left the rows of the initial lattice, and with
+    /// critical-state dilatancy the band has lost its dilation.)
     pub fn failure_angle(&self, state: &State, res: &StepResult) -> Option<f64> {
         let p = &state.particles;
         let ids: Vec<usize> = (0..p.len()).filter(|&i| p.body[i] == self.body).collect();
         let speed = |i: usize| res.velocity[i][0].hypot(res.velocity[i][1]);
         let vmax = ids.iter().map(|&i| speed(i)).fold(0.0, f64::max);
-        let top = self.y0 + self.h0 - 0.6 * self.spacing;
-        let xb = ids
+        let points: Vec<([f64; 2], bool)> = ids
             .iter()
-            .filter(|&&i| self.initial[i][1] >= top && speed(i) > 0.1 * vmax)
-            .map(|&i| self.initial[i][0])
-            .fold(f64::MAX, f64::min);
-        let run = self.x0 + self.l0 - xb;
-        (xb < f64::MAX && run > 0.0).then(|| (self.h0 / run).atan().to_degrees())
+            .map(|&i| (self.initial[i], speed(i) > 0.1 * vmax))
+            .collect();
+        failure_plane_angle(&points, [self.x0 + self.l0, self.y0], self.spacing)
     }
 
     /// Runout and height are read off the particles that belong to the
@@ -144,6 +141,51 @@ impl ColumnReport {
             "failure_angle_deg": failure_angle,
         })
     }
+}
+
+/// Angle (degrees, to the horizontal) of the plane through the toe `toe`
+/// that separates the moving from the resting particles, fitted by least
+/// squares over the rows of the initial lattice.
+///
+/// `points` holds each particle's initial position and whether it moves.
+/// Particles within a quarter `spacing` in height form a row. In a row the
+/// plane crosses midway between the leftmost moving particle and its
+/// resting neighbour on the left; rows that move whole, or not at all, or
+/// lie at the toe's height, say nothing. With `(Δx_r, Δy_r)` the crossing's
+/// offset from the toe, `cot θ = Σ Δy_r·Δx_r / Σ Δy_r²`. `None` with fewer
+/// than two rows.
+pub fn failure_plane_angle(
+    points: &[([f64; 2], bool)],
+    toe: [f64; 2],
+    spacing: f64,
+) -> Option<f64> {
+    let mut sorted: Vec<&([f64; 2], bool)> = points
+        .iter()
+        .filter(|(q, _)| q[0] <= toe[0] + 1e-9 * spacing)
+        .collect();
+    sorted.sort_by(|a, b| a.0[1].total_cmp(&b.0[1]).then(a.0[0].total_cmp(&b.0[0])));
+    let (mut sxy, mut syy, mut rows) = (0.0, 0.0, 0);
+    let mut start = 0;
+    while start < sorted.len() {
+        let mut end = start + 1;
+        while end < sorted.len() && sorted[end].0[1] - sorted[end - 1].0[1] < 0.25 * spacing {
+            end += 1;
+        }
+        let mut row: Vec<&([f64; 2], bool)> = sorted[start..end].to_vec();
+        row.sort_by(|a, b| a.0[0].total_cmp(&b.0[0]));
+        let y = row.iter().map(|(q, _)| q[1]).sum::<f64>() / row.len() as f64;
+        let dy = y - toe[1];
+        if let Some(k) = row.iter().position(|(_, moving)| *moving) {
+            if k > 0 && dy > 0.25 * spacing {
+                let crossing = 0.5 * (row[k - 1].0[0] + row[k].0[0]);
+                sxy += dy * (toe[0] - crossing);
+                syy += dy * dy;
+                rows += 1;
+            }
+        }
+        start = end;
+    }
+    (rows >= 2 && sxy > 0.0).then(|| syy.atan2(sxy).to_degrees())
 }
 
 /// `F/(c·B)` at first contact: F the body's force against its motion, B its
@@ -482,6 +524,50 @@ mod tests {
             [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]],
             [[0.0, 0.0], [0.0, 1.0], [1.0, 1.0]],
         ]
+    }
+
+    /// A wedge cut off by a plane through the toe at a known angle, on a
+    /// staggered lattice. Each row's crossing is within h/2 of the plane,
+    /// so `|Δcot θ| ≤ (h/2)·Σ Δy/Σ Δy²` and `|Δθ| ≤ |Δcot θ|·sin²θ`; the fit
+    /// must fall within that bound (under 3.2° for this 0.2 × 0.1 column at
+    /// h = 0.01). The top row alone, the measure this replaced, is
+    /// quantised to `atan(H/(k·h))`: 45.0°, 48.0°, 51.3°, 55.0°, 59.0°.
+    /// (60° is a lattice direction: the plane then runs through particles,
+    /// and which side they fall is a tie.)
+    #[test]
+    fn failure_plane_angle_recovers_a_wedge() {
+        let (h, width, height) = (0.01, 0.2, 0.1);
+        for deg in [45.0f64, 50.0, 54.9, 58.0] {
+            let cot = 1.0 / deg.to_radians().tan();
+            let mut points = Vec::new();
+            let mut r = 0;
+            while r as f64 * 0.5 * 3f64.sqrt() * h <= height + 1e-12 {
+                let y = r as f64 * 0.5 * 3f64.sqrt() * h;
+                let mut x = if r % 2 == 1 { 0.5 * h } else { 0.0 };
+                while x <= width + 1e-12 {
+                    points.push(([x, y], x > width - y * cot));
+                    x += h;
+                }
+                r += 1;
+            }
+            let fitted = super::failure_plane_angle(&points, [width, 0.0], h).unwrap();
+            let dy: Vec<f64> = (1..r).map(|k| k as f64 * 0.5 * 3f64.sqrt() * h).collect();
+            let bound = 0.5 * h * dy.iter().sum::<f64>() / dy.iter().map(|y| y * y).sum::<f64>()
+                * deg.to_radians().sin().powi(2);
+            assert!(bound.to_degrees() < 3.2);
+            assert!(
+                (fitted - deg).abs() <= bound.to_degrees(),
+                "{deg}° fitted as {fitted}° (bound {}°)",
+                bound.to_degrees()
+            );
+        }
+        // Nothing moving, or everything: no plane.
+        let still = vec![
+            ([0.0, 0.0], false),
+            ([0.0, 0.01], false),
+            ([0.0, 0.02], false),
+        ];
+        assert_eq!(super::failure_plane_angle(&still, [0.2, 0.0], 0.01), None);
     }
 
     #[test]
