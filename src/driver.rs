@@ -406,10 +406,16 @@ pub struct StepResult {
     pub objective: f64,
     /// Kinetic energy of the new velocities with the lumped mass, `½ vᵀMv`.
     pub kinetic_energy: f64,
-    /// Mean stress at each particle (see [`mean_stress`]).
+    /// Mean stress at each particle: the lagged pressure the iteration
+    /// settled on ([`lagged_pressure`]) for non-associated materials, the
+    /// particles' [`mean_stress`] otherwise.
     pub pressure: Vec<f64>,
     /// Solves of the pressure iteration (1 without non-associated materials).
     pub pressure_iterations: u32,
+    /// The iteration's last change of the lagged pressure, relative to its
+    /// largest magnitude (converged at ≤ 0.01; 0 without non-associated
+    /// materials).
+    pub pressure_change: f64,
     /// Stress at each particle (see [`particle_mean`]).
     pub particle_stress: Vec<[f64; 3]>,
     /// Strain rate `(ε̇x, ε̇y, ε̇xy)` per element stress point.
@@ -551,6 +557,7 @@ pub fn extract(
         kinetic_energy,
         pressure: Vec::new(),
         pressure_iterations: 1,
+        pressure_change: 0.0,
         particle_stress: Vec::new(),
         strain_rate,
         particle_strain_rate: Vec::new(),
@@ -767,6 +774,7 @@ pub fn solve_step(
         let mut outcome;
         let mut prep;
         let mut iteration = 0;
+        let mut relative_change = 0.0;
         let mut spent = Timings::default();
         // Pressure iteration (non-associated materials only): re-solve with
         // the new mean stress until it changes by less than 1 %.
@@ -798,7 +806,8 @@ pub fn solve_step(
                 .zip(&pressure)
                 .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
             pressure = next;
-            if change <= 0.01 * scale || iteration >= MAX_PRESSURE_ITERATIONS {
+            relative_change = change / scale;
+            if relative_change <= PRESSURE_TOLERANCE || iteration >= MAX_PRESSURE_ITERATIONS {
                 break;
             }
         }
@@ -823,6 +832,7 @@ pub fn solve_step(
                     mean_stress(&res.particle_stress)
                 };
                 res.pressure_iterations = iteration;
+                res.pressure_change = relative_change;
                 let crossing = max_crossing(state, &prep, &res, dt);
                 if scene.mode == Mode::QuasiStatic
                     || crossing <= scene.time.max_crossing
@@ -844,6 +854,10 @@ pub fn solve_step(
 
 /// Most solves per step of the pressure iteration.
 pub const MAX_PRESSURE_ITERATIONS: u32 = 6;
+
+/// The pressure iteration has converged when the lagged pressure changes
+/// by no more than this fraction of its largest magnitude.
+pub const PRESSURE_TOLERANCE: f64 = 0.01;
 
 /// A per-stress-point field (3 per T6, 1 per T3) averaged at each particle
 /// over the stress points it carries (T6: element vertices; T3: the
@@ -945,6 +959,7 @@ fn history_columns(state: &State) -> Vec<String> {
         "kinetic_energy",
         "ipm_iterations",
         "pressure_iterations",
+        "pressure_change",
         "t_mesh",
         "t_assemble",
         "t_solve",
@@ -1070,6 +1085,7 @@ pub fn run(
             res.kinetic_energy,
             res.iterations as f64,
             res.pressure_iterations as f64,
+            res.pressure_change,
             prep.timings.mesh,
             prep.timings.assemble,
             prep.timings.solve,

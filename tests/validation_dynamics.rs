@@ -376,3 +376,54 @@ fn tresca_collapse_area_is_constant_while_connectivity_is() {
     let (lo, hi) = area_extremes(&same);
     assert!(lo > -1e-3 && hi < 1e-3, "area change {lo:+e} / {hi:+e}");
 }
+
+/// Non-associated (ψ = 0) column by pressure iteration, on a coarse cloud:
+/// every step's iteration converges within its cap (the lagged pressure
+/// moves by at most `PRESSURE_TOLERANCE` of its largest magnitude on the
+/// last pass), and the lagged mean stress is nowhere tensile — the
+/// cut-off at a cohesionless material's apex is `p ≤ 0`. Before the
+/// cut-off and the element-mean pressure, 23 of these 40 steps ended on
+/// the cap and the toe held +164 Pa of tension at step 20.
+#[test]
+fn column_pressure_iteration_converges_without_tension() {
+    let mut scene = Scene::load(Path::new("configs/column_collapse.toml")).unwrap();
+    scene.bodies[0].spacing = 0.02;
+    scene.time.dt = 0.004;
+    scene.time.steps = 40;
+    scene.output.vtk = false;
+    scene.output.checkpoint_every = 20;
+    let (_, out) = run_scene(&scene, "column_psi0");
+    let (h, rows) = history(&out);
+    let change = column(&h, &rows, "pressure_change");
+    let solves = column(&h, &rows, "pressure_iterations");
+    assert_eq!(change.len(), 40);
+    for (step, (c, n)) in change.iter().zip(&solves).enumerate() {
+        assert!(
+            *c <= pfem::driver::PRESSURE_TOLERANCE,
+            "step {}: the lagged pressure still moved by {c:.3} after {n} solves",
+            step + 1
+        );
+    }
+    println!(
+        "pressure iteration: {} solves in 40 steps, at most {}",
+        solves.iter().sum::<f64>(),
+        solves.iter().fold(0.0f64, |m, &n| m.max(n))
+    );
+    let text = std::fs::read_to_string(out.join("checkpoint.json")).expect("checkpoint at step 20");
+    let ck: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(ck["state"]["step"], 20);
+    let p: Vec<f64> = ck["state"]["pressure"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let (lo, hi) = p
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(a, b), &v| (a.min(v), b.max(v)));
+    println!("lagged pressure at step 20: {lo:.1} … {hi:.1} Pa");
+    assert!(
+        lo < 0.0 && hi <= 1e-6 * lo.abs(),
+        "lagged pressure {lo} … {hi}"
+    );
+}
