@@ -195,6 +195,45 @@ mod tests {
         }
     }
 
+    /// At ψ = 0 a stress point flows by Tresca's cylinder of strength k(p)
+    /// under the cut-off at the φ-cone's apex, c·cotφ: the shared unit form
+    /// scaled by k when cohesionless (the apex is 0), the point's own form
+    /// when cohesive; Tresca itself (φ = 0) has no apex and no cut-off.
+    #[test]
+    fn psi_zero_flows_by_the_cut_off_cylinder() {
+        let material = |c: f64, phi: f64| Material {
+            name: "soil".into(),
+            model: Model::MohrCoulomb,
+            cohesion: c,
+            friction_angle: phi,
+            dilation_angle: Some(0.0),
+            nonassociated: NonAssociated::PressureIteration,
+            dilatancy_strain: None,
+            density: 1.0,
+        };
+        let phi = 30f64.to_radians();
+        for p in [-40.0, -3.0, 0.0, 0.5] {
+            let sand = MaterialForm::new(&material(0.0, 30.0));
+            let (form, scale) = sand.point_form(p, 0.0);
+            assert_eq!(*form, TrescaCutoff::new(1.0, 0.0).dissipation_form());
+            assert_eq!(scale, Some((-p * phi.sin()).max(0.0)));
+
+            let clay = MaterialForm::new(&material(2.0, 30.0));
+            let (form, scale) = clay.point_form(p, 0.0);
+            let k = (2.0 * phi.cos() - p * phi.sin()).max(0.0);
+            assert_eq!(
+                *form,
+                TrescaCutoff::new(k, 2.0 / phi.tan()).dissipation_form()
+            );
+            assert_eq!(scale, None);
+
+            let tresca = MaterialForm::new(&material(2.0, 0.0));
+            let (form, scale) = tresca.point_form(p, 0.0);
+            assert_eq!(*form, MohrCoulomb::tresca(1.0).dissipation_form());
+            assert_eq!(scale, Some(2.0));
+        }
+    }
+
     #[test]
     fn davis_reduction_matches_its_formula_and_limits() {
         let (phi, psi) = (30f64.to_radians(), 0.0);

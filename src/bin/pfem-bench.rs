@@ -8,7 +8,8 @@
 //! `pfem-bench column [--out DIR]`: the granular column collapse
 //! (`configs/column_collapse.toml`): error of the normalised runout against
 //! Lube et al.'s 1.2·a, against wall time, for three particle spacings and
-//! two time steps.
+//! three time steps (0.004, 0.002, 0.001 s), with the area change and the
+//! pressure iteration's solves and unconverged steps.
 //!
 //! `pfem-bench solvers [--out DIR]`: Clarabel's QDLDL against faer's sparse
 //! LDLᵀ on the same footing programs (uniform clouds), solve time against
@@ -313,10 +314,10 @@ fn column(cli: &Cli) -> Result<(), pfem::Error> {
     })?;
     let duration = base.time.dt * base.time.steps as f64;
     let mut table = String::from(
-        "| spacing | dt | particles | steps | runout (L−L0)/L0 | Lube 1.2a | error % | H∞/H0 | failure angle ° | wall s |\n|---|---|---|---|---|---|---|---|---|---|\n",
+        "| spacing | dt | particles | steps | runout (L−L0)/L0 | Lube 1.2a | error % | H∞/H0 | failure angle ° | area change % | solves | unconverged steps | wall s |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     let mut series = Vec::new();
-    for dt in [0.004, 0.002] {
+    for dt in [0.004, 0.002, 0.001] {
         let mut s2 = Series2 {
             name: format!("dt = {dt} s"),
             points: vec![],
@@ -341,14 +342,33 @@ fn column(cli: &Cli) -> Result<(), pfem::Error> {
             let r = g["normalised_runout"].as_f64().unwrap_or(f64::NAN);
             let lube = g["lube_normalised_runout"].as_f64().unwrap_or(f64::NAN);
             let err = (r - lube) / lube;
+            let area = sum["area_final"].as_f64().unwrap_or(f64::NAN)
+                / sum["area_initial"].as_f64().unwrap_or(f64::NAN)
+                - 1.0;
+            // Solves of the pressure iteration, and steps that ended on its cap.
+            let hist_path = opts.out.join("history.csv");
+            let hist =
+                pfem::output::HistoryTable::read(&hist_path).ok_or_else(|| pfem::Error::Io {
+                    path: hist_path.clone(),
+                    source: std::io::Error::other("unreadable history.csv"),
+                })?;
+            let col = |name: &str| {
+                hist.column(name)
+                    .map(|k| hist.rows.iter().map(move |r| r[k]))
+            };
+            let solves: f64 = col("pressure_iterations").map_or(f64::NAN, |c| c.sum());
+            let unconverged = col("pressure_change").map_or(0, |c| {
+                c.filter(|&x| x > pfem::driver::PRESSURE_TOLERANCE).count()
+            });
             let _ = writeln!(
                 table,
-                "| {h} | {dt} | {} | {} | {r:.3} | {lube:.3} | {:+.1} | {:.3} | {:.1} | {wall:.1} |",
+                "| {h} | {dt} | {} | {} | {r:.3} | {lube:.3} | {:+.1} | {:.3} | {:.1} | {:+.2} | {solves} | {unconverged} | {wall:.1} |",
                 sum["particles"],
                 s.time.steps,
                 100.0 * err,
                 g["final_height_over_initial"].as_f64().unwrap_or(f64::NAN),
                 g["failure_angle_deg"].as_f64().unwrap_or(f64::NAN),
+                100.0 * area,
             );
             s2.points.push((wall, 100.0 * err.abs().max(1e-3)));
             eprint!(".");
