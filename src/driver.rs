@@ -979,7 +979,7 @@ fn history_columns(state: &State) -> Vec<String> {
 
 /// Positions of the wall-clock timing columns (`t_mesh` … `t_output`) in a
 /// history row; every other column is deterministic.
-pub const HISTORY_TIMING_COLUMNS: std::ops::Range<usize> = 10..14;
+pub const HISTORY_TIMING_COLUMNS: std::ops::Range<usize> = 11..15;
 
 /// Runs a scene to its end, writing VTK series, history.csv, summary.json
 /// and checkpoints; with `opts.resume`, continues from the latest checkpoint

@@ -1,7 +1,10 @@
 //! Decomposition independence of a dynamic run: the tiny granular column
 //! with `--parts 1`, `2` and `3` writes the same summary.json and VTK files
 //! byte for byte and the same history.csv except the wall-clock timing
-//! columns; two runs with the same parts are byte-identical.
+//! columns; two runs with the same parts are byte-identical. The same holds
+//! for the column with non-associated flow (ψ = 0), whose pressure
+//! iteration re-solves each step with a lagged pressure gathered from the
+//! parts' elements.
 
 mod common;
 
@@ -11,11 +14,18 @@ use std::process::Command;
 use std::time::Instant;
 
 const SCENE: &str = "tests/scenes/column_tiny.toml";
+/// The same column, ψ = 0 by pressure iteration.
+const SCENE_PSI0: &str = "tests/scenes/column_tiny_psi0.toml";
 /// `steps` of the scene file.
 const STEPS: usize = 40;
 
 /// Runs the scene with `--parts parts` into a fresh directory named `name`.
 fn run(name: &str, parts: usize) -> PathBuf {
+    run_scene(SCENE, name, parts)
+}
+
+/// Runs `scene` with `--parts parts` into a fresh directory named `name`.
+fn run_scene(scene: &str, name: &str, parts: usize) -> PathBuf {
     let out = Path::new(env!("CARGO_TARGET_TMPDIR"))
         .join("parts_dynamic")
         .join(name);
@@ -23,7 +33,7 @@ fn run(name: &str, parts: usize) -> PathBuf {
     let t = Instant::now();
     let o = Command::new(env!("CARGO_BIN_EXE_pfem"))
         .arg("run")
-        .arg(SCENE)
+        .arg(scene)
         .arg("--out")
         .arg(&out)
         .arg("--parts")
@@ -79,4 +89,23 @@ fn same_parts_twice_is_byte_identical() {
         assert_same_bytes(&a.join("summary.json"), &b.join("summary.json"));
         assert_same_outputs(&a, &b);
     }
+}
+
+#[test]
+fn nonassociated_column_three_parts_match_one_part() {
+    let one = run_scene(SCENE_PSI0, "psi0_parts1", 1);
+    let three = run_scene(SCENE_PSI0, "psi0_parts3", 3);
+    assert_same_outputs(&one, &three);
+    // The scene does exercise the iteration: some steps need more than one solve.
+    let (header, rows) = read_history(&one.join("history.csv"));
+    let k = header
+        .iter()
+        .position(|c| c == "pressure_iterations")
+        .unwrap();
+    let most = rows
+        .iter()
+        .map(|r| r[k].parse::<u32>().unwrap())
+        .max()
+        .unwrap();
+    assert!(most > 1, "at most {most} solves a step");
 }
