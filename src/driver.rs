@@ -416,6 +416,10 @@ pub struct StepResult {
     /// largest magnitude (converged at ≤ 0.01; 0 without non-associated
     /// materials).
     pub pressure_change: f64,
+    /// The next lagged pressure of the iteration at each particle
+    /// ([`lagged_pressure`]): read on rank 0, from the gathered elements,
+    /// and broadcast with the rest, so every rank iterates alike.
+    pub particle_pressure: Vec<f64>,
     /// Stress at each particle (see [`particle_mean`]).
     pub particle_stress: Vec<[f64; 3]>,
     /// Strain rate `(ε̇x, ε̇y, ε̇xy)` per element stress point.
@@ -558,6 +562,7 @@ pub fn extract(
         pressure: Vec::new(),
         pressure_iterations: 1,
         pressure_change: 0.0,
+        particle_pressure: Vec::new(),
         particle_stress: Vec::new(),
         strain_rate,
         particle_strain_rate: Vec::new(),
@@ -733,6 +738,12 @@ fn solve_on_root(
                 let mut res = extract(scene, state, prep, &sol, dt, pressure);
                 res.particle_stress = particle_mean(scene, prep, &res.stress);
                 res.particle_strain_rate = particle_mean(scene, prep, &res.strain_rate);
+                if material_forms(scene)
+                    .iter()
+                    .any(|m| m.pressure_dependent.is_some())
+                {
+                    res.particle_pressure = lagged_pressure(scene, prep, &res.stress);
+                }
                 Outcome::Solved(Box::new(res))
             }
             Err(e) => {
@@ -799,7 +810,7 @@ pub fn solve_step(
             if !lagged {
                 break;
             }
-            let next = lagged_pressure(scene, &prep, &res.stress);
+            let next = res.particle_pressure.clone();
             let scale = next.iter().fold(0.0f64, |m, p| m.max(p.abs())).max(1e-300);
             let change = next
                 .iter()
