@@ -780,13 +780,15 @@ pub fn solve_step(
     let lagged = material_forms(scene)
         .iter()
         .any(|m| m.pressure_dependent.is_some());
+    // Wall time of every attempt, retried ones included, counts in the
+    // step's timings.
+    let mut spent = Timings::default();
     loop {
         let mut pressure = state.pressure.clone();
         let mut outcome;
         let mut prep;
         let mut iteration = 0;
         let mut relative_change = 0.0;
-        let mut spent = Timings::default();
         // Pressure iteration (non-associated materials only): re-solve with
         // the new mean stress until it changes by less than 1 %.
         loop {
@@ -822,7 +824,8 @@ pub fn solve_step(
                 break;
             }
         }
-        // Every pass of the pressure iteration counts in the step's timings.
+        // Every pass of the pressure iteration, in this attempt and the
+        // retried ones before it, counts in the step's timings.
         prep.timings = spent;
         let can_retry = retries < scene.time.max_retries;
         match outcome {
