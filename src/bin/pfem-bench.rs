@@ -11,6 +11,10 @@
 //! three time steps (0.004, 0.002, 0.001 s), with the area change and the
 //! pressure iteration's solves and unconverged steps.
 //!
+//! `pfem-bench failure-plane [--out DIR]`: the column's early failure plane
+//! (first step) against particle spacing, for ψ = 0 and ψ = φ, against
+//! Roscoe's 45° + ψ/2 and Rankine's 45° + φ/2.
+//!
 //! `pfem-bench solvers [--out DIR]`: Clarabel's QDLDL against faer's sparse
 //! LDLᵀ on the same footing programs (uniform clouds), solve time against
 //! problem size.
@@ -69,10 +73,11 @@ fn main() -> std::process::ExitCode {
         "footing" => footing(&cli),
         "solvers" => solvers(&cli),
         "column" => column(&cli),
+        "failure-plane" => failure_plane(&cli),
         "ranks" => ranks(&cli),
         other => {
             eprintln!(
-                "error: unknown benchmark '{other}'; available: footing, solvers, column, ranks"
+                "error: unknown benchmark '{other}'; available: footing, solvers, column, failure-plane, ranks"
             );
             return std::process::ExitCode::from(2);
         }
@@ -391,6 +396,86 @@ fn column(cli: &Cli) -> Result<(), pfem::Error> {
         &series,
         true,
         true,
+    )?;
+    println!("wrote {} and {}", md.display(), png.display());
+    Ok(())
+}
+
+fn failure_plane(cli: &Cli) -> Result<(), pfem::Error> {
+    let path = PathBuf::from("configs/column_collapse.toml");
+    let base = Scene::load(&path)?;
+    std::fs::create_dir_all(&cli.out).map_err(io_err(&cli.out))?;
+    let phi = base.materials[0].friction_angle;
+    let spacings = [0.02, 0.015, 0.01, 0.0075, 0.005, 0.0035, 0.0025];
+    let mut table = format!(
+        "| spacing | particles | ψ = 0: angle ° | ψ = φ = {phi}°: angle ° | wall s (both) |\n|---|---|---|---|---|\n"
+    );
+    let mut curves = [
+        Series2 {
+            name: "ψ = 0".into(),
+            points: vec![],
+        },
+        Series2 {
+            name: format!("ψ = φ = {phi}°"),
+            points: vec![],
+        },
+    ];
+    for h in spacings {
+        let mut angles = [f64::NAN; 2];
+        let mut particles = serde_json::Value::Null;
+        let t = std::time::Instant::now();
+        for (k, psi) in [0.0, phi].into_iter().enumerate() {
+            let mut s = base.clone();
+            s.output.vtk = false;
+            s.output.checkpoint_every = 0;
+            s.bodies[0].spacing = h;
+            s.time.steps = 1;
+            s.materials[0].dilation_angle = Some(psi);
+            let opts = RunOptions {
+                out: cli.out.join("runs"),
+                parts: 1,
+                progress: false,
+                resume: false,
+            };
+            let sum = run(&s, &path, &opts, &pfem::parallel::Serial)?;
+            angles[k] = sum["granular_column"]["failure_angle_deg"]
+                .as_f64()
+                .unwrap_or(f64::NAN);
+            particles = sum["particles"].clone();
+            curves[k].points.push((h, angles[k]));
+            eprint!(".");
+        }
+        let _ = writeln!(
+            table,
+            "| {h} | {particles} | {:.1} | {:.1} | {:.1} |",
+            angles[0],
+            angles[1],
+            t.elapsed().as_secs_f64()
+        );
+    }
+    eprintln!();
+    let (lo, hi) = (spacings[spacings.len() - 1], spacings[0]);
+    let mut series = curves.to_vec();
+    series.push(Series2 {
+        name: format!("Rankine 45° + φ/2 = {:.1}°", 45.0 + 0.5 * phi),
+        points: vec![(lo, 45.0 + 0.5 * phi), (hi, 45.0 + 0.5 * phi)],
+    });
+    series.push(Series2 {
+        name: "Roscoe 45° + ψ/2, ψ = 0".into(),
+        points: vec![(lo, 45.0), (hi, 45.0)],
+    });
+    println!("{table}");
+    let md = cli.out.join("failure_plane.md");
+    std::fs::write(&md, &table).map_err(io_err(&md))?;
+    let png = cli.out.join("failure_plane.png");
+    line_chart(
+        &png,
+        "Column a = 0.5: early failure plane (first step) against spacing",
+        "particle spacing h [m]",
+        "failure-plane angle [°]",
+        &series,
+        true,
+        false,
     )?;
     println!("wrote {} and {}", md.display(), png.display());
     Ok(())
