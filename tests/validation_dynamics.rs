@@ -5,7 +5,10 @@
 //!   (tests/scenes/dyn_free_fall.toml);
 //! - a block sliding on a Coulomb floor decelerates at `μg` and stops after
 //!   `v₀²/(2μg)` (tests/scenes/dyn_sliding_block.toml);
-//! - a collapsing Tresca block keeps its area (tests/scenes/dyn_tresca_collapse.toml).
+//! - a collapsing Tresca block keeps its area (tests/scenes/dyn_tresca_collapse.toml);
+//! - a granular column with a dilatant onset fails on Rankine's plane
+//!   45° + φ/2 (configs/column_collapse_dilatant.toml), and its ψ = 0
+//!   pressure iteration converges without tension.
 //!
 //! Time integration is backward Euler (`x⁺ = x + Δt·v⁺`), so after `N`
 //! steps of free fall a body has fallen exactly `g·Δt²·N(N+1)/2 = ½gt²(1 + 1/N)`.
@@ -425,5 +428,38 @@ fn column_pressure_iteration_converges_without_tension() {
     assert!(
         lo < 0.0 && hi <= 1e-6 * lo.abs(),
         "lagged pressure {lo} … {hi}"
+    );
+}
+
+/// The critical-state column (`configs/column_collapse_dilatant.toml`:
+/// ψ starts at φ = 19.8°, h = 0.005) fails on its first step on Rankine's
+/// plane, 45° + φ/2 = 54.9°, within the 5° the issue allows (50.9°; the
+/// fit reads the resting edge of the band and climbs to 54.5° at
+/// h = 0.0025, see BENCHMARKS.md). The same column with ψ = 0 fails on
+/// Roscoe's flatter plane (45° + ψ/2 = 45°; 39.9° read the same way).
+#[test]
+fn dilatant_column_fails_on_rankines_plane() {
+    let mut scene = Scene::load(Path::new("configs/column_collapse_dilatant.toml")).unwrap();
+    scene.time.steps = 1;
+    scene.output.vtk = false;
+    scene.output.checkpoint_every = 0;
+    let phi = scene.materials[0].friction_angle;
+    assert_eq!(scene.materials[0].dilation_angle, Some(phi));
+    let angle = |s: &serde_json::Value| s["granular_column"]["failure_angle_deg"].as_f64().unwrap();
+    let (s, _) = run_scene(&scene, "column_dilatant_onset");
+    let rankine = 45.0 + 0.5 * phi;
+    let dilatant = angle(&s);
+    scene.materials[0].dilation_angle = Some(0.0);
+    scene.materials[0].dilatancy_strain = None;
+    let (s, _) = run_scene(&scene, "column_psi0_onset");
+    let isochoric = angle(&s);
+    println!("first-step failure plane: ψ0 = φ {dilatant:.2}°, ψ = 0 {isochoric:.2}° (Rankine {rankine:.2}°)");
+    assert!(
+        (dilatant - rankine).abs() <= 5.0,
+        "{dilatant}° against {rankine}°"
+    );
+    assert!(
+        isochoric <= 45.0 && isochoric < dilatant - 5.0,
+        "ψ = 0: {isochoric}°"
     );
 }
