@@ -662,6 +662,9 @@ pub struct Accumulated {
     pub last: Option<LastStep>,
     /// Total step retries.
     pub retries: u64,
+    /// Steps whose pressure iteration ended on its cap unconverged.
+    #[serde(default)]
+    pub pressure_unconverged: u64,
 }
 
 /// The figures of the last solved step.
@@ -1126,6 +1129,9 @@ pub fn run(
         }
         acc.max_kinetic_energy = acc.max_kinetic_energy.max(res.kinetic_energy);
         acc.retries += retries as u64;
+        if res.pressure_change > PRESSURE_TOLERANCE {
+            acc.pressure_unconverged += 1;
+        }
         if let Some(c) = &column {
             if first_step {
                 acc.failure_angle = c.failure_angle(&state, &res);
@@ -1191,6 +1197,7 @@ pub fn run(
         "kinetic_energy_final": last.kinetic_energy,
         "kinetic_energy_max": acc.max_kinetic_energy,
         "retries": acc.retries,
+        "pressure_unconverged_steps": acc.pressure_unconverged,
     });
     if let Some(name) = &scene.report.bearing_capacity {
         if let Some(bc) = bearing_capacity(scene, &state, name, &acc.first_forces) {

@@ -395,7 +395,8 @@ fn column_pressure_iteration_converges_without_tension() {
     scene.time.steps = 40;
     scene.output.vtk = false;
     scene.output.checkpoint_every = 20;
-    let (_, out) = run_scene(&scene, "column_psi0");
+    let (summary, out) = run_scene(&scene, "column_psi0");
+    assert_eq!(summary["pressure_unconverged_steps"], 0);
     let (h, rows) = history(&out);
     let change = column(&h, &rows, "pressure_change");
     let solves = column(&h, &rows, "pressure_iterations");
