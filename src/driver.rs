@@ -406,9 +406,11 @@ pub struct StepResult {
     pub objective: f64,
     /// Kinetic energy of the new velocities with the lumped mass, `½ vᵀMv`.
     pub kinetic_energy: f64,
-    /// Mean stress at each particle: the lagged pressure the iteration
-    /// settled on ([`lagged_pressure`]) for non-associated materials, the
-    /// particles' [`mean_stress`] otherwise.
+    /// Mean stress at each particle: for non-associated materials the
+    /// pressure the iteration lags into the next solve ([`lagged_pressure`]),
+    /// otherwise the particles' [`mean_stress`]. Read on rank 0 from the
+    /// gathered elements and broadcast with the rest, so every rank
+    /// iterates alike.
     pub pressure: Vec<f64>,
     /// Solves of the pressure iteration (1 without non-associated materials).
     pub pressure_iterations: u32,
@@ -416,10 +418,6 @@ pub struct StepResult {
     /// largest magnitude (converged at ≤ 0.01; 0 without non-associated
     /// materials).
     pub pressure_change: f64,
-    /// The next lagged pressure of the iteration at each particle
-    /// ([`lagged_pressure`]): read on rank 0, from the gathered elements,
-    /// and broadcast with the rest, so every rank iterates alike.
-    pub particle_pressure: Vec<f64>,
     /// Stress at each particle (see [`particle_mean`]).
     pub particle_stress: Vec<[f64; 3]>,
     /// Strain rate `(ε̇x, ε̇y, ε̇xy)` per element stress point.
@@ -454,11 +452,7 @@ pub fn extract(
         .collect();
     let z_of = |k: RowKey| rows.get(&k).map(|&(r, d)| sol.z[r..r + d].to_vec());
     let forms = material_forms(scene);
-    let points = if scene.mesh.element == ElementKind::T6 {
-        3
-    } else {
-        1
-    };
+    let points = stress_points(scene.mesh.element);
     let mut stress = Vec::with_capacity(prep.elements.len() * points);
     let mut dissipation = Vec::with_capacity(prep.elements.len());
     let mut ops = [0.0; OPS_LEN];
@@ -562,7 +556,6 @@ pub fn extract(
         pressure: Vec::new(),
         pressure_iterations: 1,
         pressure_change: 0.0,
-        particle_pressure: Vec::new(),
         particle_stress: Vec::new(),
         strain_rate,
         particle_strain_rate: Vec::new(),
@@ -722,13 +715,15 @@ enum Outcome {
 }
 
 /// Rank 0: solves the gathered program and reads the step's fields
-/// (including the particle stresses); the outcome goes to every rank.
+/// (including the particle stresses and pressures; `lagged`: the
+/// pressure iteration's [`lagged_pressure`]); the outcome goes to every rank.
 fn solve_on_root(
     scene: &Scene,
     state: &State,
     prep: &Prepared,
     dt: f64,
     pressure: &[f64],
+    lagged: bool,
     comm: &dyn Comm,
 ) -> Result<StepResult, Option<crate::solve::SolveError>> {
     let mut error = None;
@@ -741,12 +736,11 @@ fn solve_on_root(
                 let mut res = extract(scene, state, prep, &sol, dt, pressure);
                 res.particle_stress = particle_mean(scene, prep, &res.stress);
                 res.particle_strain_rate = particle_mean(scene, prep, &res.strain_rate);
-                if material_forms(scene)
-                    .iter()
-                    .any(|m| m.pressure_dependent.is_some())
-                {
-                    res.particle_pressure = lagged_pressure(scene, prep, &res.stress);
-                }
+                res.pressure = if lagged {
+                    lagged_pressure(scene, prep, &res.stress)
+                } else {
+                    mean_stress(&res.particle_stress)
+                };
                 Outcome::Solved(Box::new(res))
             }
             Err(e) => {
@@ -799,7 +793,7 @@ pub fn solve_step(
             spent.mesh += prep.timings.mesh;
             spent.assemble += prep.timings.assemble;
             let t = Instant::now();
-            outcome = solve_on_root(scene, state, &prep, dt, &pressure, comm);
+            outcome = solve_on_root(scene, state, &prep, dt, &pressure, lagged, comm);
             spent.solve += t.elapsed().as_secs_f64();
             iteration += 1;
             let res = match &outcome {
@@ -815,7 +809,7 @@ pub fn solve_step(
             if !lagged {
                 break;
             }
-            let next = res.particle_pressure.clone();
+            let next = res.pressure.clone();
             let scale = next.iter().fold(0.0f64, |m, p| m.max(p.abs())).max(1e-300);
             let change = next
                 .iter()
@@ -841,13 +835,6 @@ pub fn solve_step(
             }
             Err(_) => {}
             Ok(mut res) => {
-                // Lagged materials keep the pressure their iteration converged
-                // on; others record the mean stress for the output.
-                res.pressure = if lagged {
-                    pressure
-                } else {
-                    mean_stress(&res.particle_stress)
-                };
                 res.pressure_iterations = iteration;
                 res.pressure_change = relative_change;
                 let crossing = max_crossing(state, &prep, &res, dt);
@@ -876,16 +863,22 @@ pub const MAX_PRESSURE_ITERATIONS: u32 = 6;
 /// by no more than this fraction of its largest magnitude.
 pub const PRESSURE_TOLERANCE: f64 = 0.01;
 
+/// Stress points per element: the three vertices of a T6, the one point
+/// of a T3.
+fn stress_points(kind: ElementKind) -> usize {
+    if kind == ElementKind::T6 {
+        3
+    } else {
+        1
+    }
+}
+
 /// A per-stress-point field (3 per T6, 1 per T3) averaged at each particle
 /// over the stress points it carries (T6: element vertices; T3: the
 /// element's one point); zero for particles in no element.
 pub fn particle_mean(scene: &Scene, prep: &Prepared, field: &[[f64; 3]]) -> Vec<[f64; 3]> {
     let n = prep.h.len();
-    let points = if scene.mesh.element == ElementKind::T6 {
-        3
-    } else {
-        1
-    };
+    let points = stress_points(scene.mesh.element);
     let mut sum = vec![[0.0; 3]; n];
     let mut cnt = vec![0.0; n];
     for (ei, e) in prep.elements.iter().enumerate() {
@@ -921,11 +914,7 @@ pub fn particle_mean(scene: &Scene, prep: &Prepared, field: &[[f64; 3]]) -> Vec<
 /// converging.
 pub fn lagged_pressure(scene: &Scene, prep: &Prepared, stress: &[[f64; 3]]) -> Vec<f64> {
     let n = prep.h.len();
-    let points = if scene.mesh.element == ElementKind::T6 {
-        3
-    } else {
-        1
-    };
+    let points = stress_points(scene.mesh.element);
     let mut sum = vec![0.0; n];
     let mut weight = vec![0.0; n];
     for (ei, e) in prep.elements.iter().enumerate() {
