@@ -301,11 +301,7 @@ fn solvers(cli: &Cli) -> Result<(), pfem::Error> {
         true,
         true,
     )?;
-    let md = cli.out.join("solvers.md");
-    std::fs::write(&md, &table).map_err(|e| pfem::Error::Io {
-        path: md.clone(),
-        source: e,
-    })?;
+    let md = write_table(cli, "solvers", &table)?;
     println!("wrote {} and {}", md.display(), png.display());
     Ok(())
 }
@@ -382,11 +378,7 @@ fn column(cli: &Cli) -> Result<(), pfem::Error> {
     }
     eprintln!();
     println!("{table}");
-    let md = cli.out.join("column.md");
-    std::fs::write(&md, &table).map_err(|e| pfem::Error::Io {
-        path: md.clone(),
-        source: e,
-    })?;
+    let md = write_table(cli, "column", &table)?;
     let png = cli.out.join("column.png");
     line_chart(
         &png,
@@ -465,8 +457,7 @@ fn failure_plane(cli: &Cli) -> Result<(), pfem::Error> {
         points: vec![(lo, 45.0), (hi, 45.0)],
     });
     println!("{table}");
-    let md = cli.out.join("failure_plane.md");
-    std::fs::write(&md, &table).map_err(io_err(&md))?;
+    let md = write_table(cli, "failure_plane", &table)?;
     let png = cli.out.join("failure_plane.png");
     line_chart(
         &png,
@@ -479,6 +470,13 @@ fn failure_plane(cli: &Cli) -> Result<(), pfem::Error> {
     )?;
     println!("wrote {} and {}", md.display(), png.display());
     Ok(())
+}
+
+/// Writes a benchmark's markdown table to `OUT/NAME.md`; returns the path.
+fn write_table(cli: &Cli, name: &str, table: &str) -> Result<PathBuf, pfem::Error> {
+    let md = cli.out.join(format!("{name}.md"));
+    std::fs::write(&md, table).map_err(io_err(&md))?;
+    Ok(md)
 }
 
 fn io_err(path: &Path) -> impl Fn(std::io::Error) -> pfem::Error + '_ {
@@ -569,8 +567,7 @@ fn ranks(cli: &Cli) -> Result<(), pfem::Error> {
     }
     eprintln!();
     println!("{table}");
-    let md = cli.out.join("ranks.md");
-    std::fs::write(&md, &table).map_err(io_err(&md))?;
+    let md = write_table(cli, "ranks", &table)?;
     let png = cli.out.join("ranks.png");
     line_chart(
         &png,
