@@ -1046,7 +1046,8 @@ pub fn run(
     let bar = progress_bar(scene.time.steps as u64, opts.progress && root);
     bar.set_position(state.step as u64);
     let mut timings = Timings::default();
-    while state.step < scene.time.steps {
+    let mut at_rest = false;
+    while state.step < scene.time.steps && !at_rest {
         let Solved {
             mut prep,
             res,
@@ -1054,9 +1055,14 @@ pub fn run(
             retries,
         } = solve_step(scene, &state, opts.parts, comm)?;
         let step = state.step + 1;
+        // Every rank holds the same broadcast kinetic energy, so every rank
+        // stops at the same step.
+        at_rest = scene.time.stop_at_rest.is_some_and(|r| {
+            res.kinetic_energy < r * acc.max_kinetic_energy.max(res.kinetic_energy)
+        });
+        let last_step = step == scene.time.steps || at_rest;
         let t3 = Instant::now();
-        let write_vtk =
-            scene.output.vtk && (step % scene.output.every == 0 || step == scene.time.steps);
+        let write_vtk = scene.output.vtk && (step % scene.output.every == 0 || last_step);
         if write_vtk {
             let file = if comm.size() == 1 {
                 let file = format!("particles_{step:05}.vtu");
@@ -1141,7 +1147,7 @@ pub fn run(
         update(scene, &mut state, &prep, &res, dt);
         bar.inc(1);
         let every = scene.output.checkpoint_every;
-        if root && every > 0 && state.step % every == 0 && state.step < scene.time.steps {
+        if root && every > 0 && state.step % every == 0 && !last_step {
             let ck = serde_json::to_value(Checkpoint {
                 state: state.clone(),
                 acc: acc.clone(),
@@ -1187,6 +1193,7 @@ pub fn run(
         "kinetic_energy_max": acc.max_kinetic_energy,
         "retries": acc.retries,
         "pressure_unconverged_steps": acc.pressure_unconverged,
+        "stopped_at_rest": at_rest,
     });
     if let Some(name) = &scene.report.bearing_capacity {
         if let Some(bc) = bearing_capacity(scene, &state, name, &acc.first_forces) {

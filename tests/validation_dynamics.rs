@@ -275,6 +275,48 @@ fn sliding_block_decelerates_at_mu_g_and_stops_after_v0_squared_over_2_mu_g() {
     }
 }
 
+/// Run to rest (`time.stop_at_rest`): the sliding block's run ends at the
+/// first step whose kinetic energy is below 10⁻⁴ of its peak (the launch),
+/// that is within a step of the exact stop at v₀/(μg) = 0.5097 s, well
+/// before the 140 steps (0.7 s) the scene allows. The block is then at rest,
+/// so it lies where the run of all 140 steps leaves it: x to 1e-9 m; in y it
+/// may still settle by the last sliding gap μ|v_t|Δt < μv₀Δt (measured
+/// 6e-7 m).
+#[test]
+fn run_to_rest_ends_the_sliding_block_within_a_step_of_v0_over_mu_g() {
+    let mut base = Scene::load(Path::new("tests/scenes/dyn_sliding_block.toml")).unwrap();
+    let mu = match base.rigid_bodies[0].interface {
+        pfem::config::Interface::Friction(mu) => mu,
+        other => panic!("floor interface {other:?}"),
+    };
+    let t_stop = base.bodies[0].velocity[0] / (mu * G);
+    let dt = base.time.dt;
+    let (full, _) = run_scene(&base, "rest-full");
+    assert_eq!(full["stopped_at_rest"], false);
+    base.time.stop_at_rest = Some(1e-4);
+    let (rest, out) = run_scene(&base, "rest-stop");
+    let _ = std::fs::remove_dir_all(&out);
+    let steps = rest["steps"].as_u64().unwrap() as usize;
+    // summary "time" is the time at the end of the last step.
+    let t_end = rest["time"].as_f64().unwrap();
+    println!("stopped at rest after {steps} steps, t = {t_end:.4} s (v0/(μg) = {t_stop:.4} s)");
+    assert_eq!(rest["stopped_at_rest"], true);
+    assert!(steps < base.time.steps);
+    assert!(
+        t_end > t_stop && t_end < t_stop + 2.0 * dt,
+        "run ended at {t_end} s, the block stops at {t_stop} s (Δt = {dt})"
+    );
+    let (c_full, c_rest) = (
+        vec2(&full["bodies"][0]["centroid"]),
+        vec2(&rest["bodies"][0]["centroid"]),
+    );
+    let settle = mu * base.bodies[0].velocity[0] * dt;
+    assert!(
+        (c_full[0] - c_rest[0]).abs() < 1e-9 && (c_full[1] - c_rest[1]).abs() < settle,
+        "centroid {c_rest:?} against {c_full:?} after all steps"
+    );
+}
+
 /// Area of every step of the collapse scene run to `t_end` at its own Δt.
 fn collapse_areas(t_end: f64, tag: &str) -> Vec<f64> {
     collapse_areas_with(t_end, tag, |_| {})

@@ -63,6 +63,12 @@ pub struct TimeSettings {
     /// a too-large move (default 4).
     #[serde(default = "default_max_retries")]
     pub max_retries: u32,
+    /// Run to rest: end the run early, at the first step whose kinetic
+    /// energy is below this fraction of the largest kinetic energy seen so
+    /// far (so only after the peak); `steps` stays the most steps. Unset:
+    /// run all `steps`.
+    #[serde(default)]
+    pub stop_at_rest: Option<f64>,
 }
 
 fn default_max_crossing() -> f64 {

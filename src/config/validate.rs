@@ -177,6 +177,24 @@ impl<'a> Checker<'a> {
             || "the number of steps must be ≥ 1, got 0".into(),
             "use steps ≥ 1",
         );
+        if let Some(r) = s.time.stop_at_rest {
+            self.require(
+                r.is_finite() && r > 0.0 && r < 1.0,
+                "time.stop_at_rest",
+                || {
+                    format!(
+                        "stop_at_rest is a fraction of the peak kinetic energy in (0, 1), got {r}"
+                    )
+                },
+                "use e.g. stop_at_rest = 0.002, or remove the key to run all steps",
+            );
+            self.require(
+                s.mode == Mode::Dynamic,
+                "time.stop_at_rest",
+                || "stop_at_rest needs inertia, but the scene is quasi-static".into(),
+                "set mode = \"dynamic\", or remove stop_at_rest",
+            );
+        }
         let mc = s.time.max_crossing;
         self.require(
             positive(mc) && mc <= 2.0,
