@@ -8,12 +8,21 @@
 //! `pfem-bench column [--out DIR]`: the granular column collapse
 //! (`configs/column_collapse.toml`): error of the normalised runout against
 //! Lube et al.'s 1.2·a, against wall time, for three particle spacings and
-//! three time steps (0.004, 0.002, 0.001 s), with the area change and the
-//! pressure iteration's solves and unconverged steps.
+//! three time steps (0.004, 0.002, 0.001 s), each run to rest, with the
+//! area change and the pressure iteration's solves and unconverged steps.
 //!
 //! `pfem-bench failure-plane [--out DIR]`: the column's early failure plane
 //! (first step) against particle spacing, for ψ = 0 and ψ = φ, against
 //! Roscoe's 45° + ψ/2 and Rankine's 45° + φ/2.
+//!
+//! `pfem-bench aspect [--out DIR] [--full]`: the column's runout and final
+//! height against its aspect ratio a = H0/L0, against Lube et al.'s
+//! scaling laws: (L∞ − L0)/L0 = λ·a below a = 1.8 and λ'·a^(2/3) above 2.8
+//! (exponents robust, prefactors material-dependent: 1.2 and 1.9 for Lube's
+//! materials, up to about 1.8 for the first in other experiments), H∞/L0 = a
+//! below 1.15 and a^0.4 beyond. Every column has the same L0/h, so the
+//! resolution is the same in L0 units; each is run to rest. Fits the
+//! prefactors and the exponents.
 //!
 //! `pfem-bench solvers [--out DIR]`: Clarabel's QDLDL against faer's sparse
 //! LDLᵀ on the same footing programs (uniform clouds), solve time against
@@ -75,6 +84,7 @@ fn main() -> std::process::ExitCode {
         "column" => column(&cli),
         "failure-plane" => failure_plane(&cli),
         "ranks" => ranks(&cli),
+        "aspect" => aspect(&cli),
         other => {
             eprintln!(
                 "error: unknown benchmark '{other}'; available: footing, solvers, column, failure-plane, ranks"
@@ -313,9 +323,10 @@ fn column(cli: &Cli) -> Result<(), pfem::Error> {
         path: cli.out.clone(),
         source: e,
     })?;
+    // The scene's cap on time; each run ends at rest (`time.stop_at_rest`).
     let duration = base.time.dt * base.time.steps as f64;
     let mut table = String::from(
-        "| spacing | dt | particles | steps | runout (L−L0)/L0 | Lube 1.2a | error % | H∞/H0 | failure angle ° | area change % | solves | unconverged steps | wall s |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "| spacing | dt | particles | steps | end time s | at rest | runout (L−L0)/L0 | Lube 1.2a | error % | H∞/H0 | failure angle ° | area change % | solves | unconverged steps | wall s |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     let mut series = Vec::new();
     for dt in [0.004, 0.002, 0.001] {
@@ -363,9 +374,11 @@ fn column(cli: &Cli) -> Result<(), pfem::Error> {
             });
             let _ = writeln!(
                 table,
-                "| {h} | {dt} | {} | {} | {r:.3} | {lube:.3} | {:+.1} | {:.3} | {:.1} | {:+.2} | {solves} | {unconverged} | {wall:.1} |",
+                "| {h} | {dt} | {} | {} | {:.3} | {} | {r:.3} | {lube:.3} | {:+.1} | {:.3} | {:.1} | {:+.2} | {solves} | {unconverged} | {wall:.1} |",
                 sum["particles"],
-                s.time.steps,
+                sum["steps"],
+                sum["time"].as_f64().unwrap_or(f64::NAN),
+                sum["stopped_at_rest"],
                 100.0 * err,
                 g["final_height_over_initial"].as_f64().unwrap_or(f64::NAN),
                 g["failure_angle_deg"].as_f64().unwrap_or(f64::NAN),
@@ -471,6 +484,169 @@ fn failure_plane(cli: &Cli) -> Result<(), pfem::Error> {
     println!("wrote {} and {}", md.display(), png.display());
     Ok(())
 }
+
+/// Least-squares `y = λ·x^n` through the origin for fixed `n`: `λ`.
+fn prefactor(points: &[(f64, f64)], n: f64) -> f64 {
+    let (sxy, sxx) = points.iter().fold((0.0, 0.0), |(a, b), &(x, y)| {
+        (a + x.powf(n) * y, b + x.powf(2.0 * n))
+    });
+    sxy / sxx
+}
+
+/// Least-squares slope of `ln y` against `ln x`: the exponent of a power law.
+fn exponent(points: &[(f64, f64)]) -> f64 {
+    let m = points.len() as f64;
+    let (lx, ly): (Vec<f64>, Vec<f64>) = points.iter().map(|&(x, y)| (x.ln(), y.ln())).unzip();
+    let (mx, my) = (lx.iter().sum::<f64>() / m, ly.iter().sum::<f64>() / m);
+    let sxy: f64 = lx.iter().zip(&ly).map(|(x, y)| (x - mx) * (y - my)).sum();
+    let sxx: f64 = lx.iter().map(|x| (x - mx) * (x - mx)).sum();
+    sxy / sxx
+}
+
+fn aspect(cli: &Cli) -> Result<(), pfem::Error> {
+    use pfem::config::Shape;
+    let path = PathBuf::from("configs/column_collapse.toml");
+    let base = Scene::load(&path)?;
+    std::fs::create_dir_all(&cli.out).map_err(io_err(&cli.out))?;
+    // L0/h = 10 (coarse; --full: 20) for every column; a = 0.25 … 4.
+    let per_width = if cli.full { 20.0 } else { 10.0 };
+    let l0 = 0.1;
+    let h = l0 / per_width;
+    // At least five rows of particles in the shortest column.
+    let ratios: &[f64] = if cli.full {
+        &[0.25, 0.5, 0.75, 1.0, 1.5, 3.0, 4.0]
+    } else {
+        &[0.5, 0.75, 1.0, 1.5, 3.0, 4.0]
+    };
+    let mut table = format!(
+        "L0 = {l0} m, h = L0/{per_width} = {h} m, Δt = {} s, φ = {}°, ψ = 0, run to rest (kinetic energy < {} of its peak)\n\n\
+         | a | particles | steps | end time s | at rest | (L∞−L0)/L0 | Lube | H∞/L0 | Lube | area change % | wall s |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
+        base.time.dt, base.materials[0].friction_angle, REST
+    );
+    let (mut low, mut high, mut heights) = (vec![], vec![], vec![]);
+    for &a in ratios {
+        let h0 = a * l0;
+        let mut s = base.clone();
+        s.output.vtk = false;
+        s.output.checkpoint_every = 0;
+        s.bodies[0].spacing = h;
+        s.bodies[0].shape = Shape::Rectangle {
+            min: [0.0, 0.0],
+            max: [l0, h0],
+        };
+        // Wall above the column, floor past any runout of the laws × 2.
+        s.rigid_bodies[0].shape = Shape::Rectangle {
+            min: [-0.05, -0.05],
+            max: [0.0, 1.5 * h0 + 0.1],
+        };
+        s.rigid_bodies[1].shape = Shape::Rectangle {
+            min: [-0.05, -0.05],
+            max: [l0 * (2.0 + 8.0 * a), 0.0],
+        };
+        // Free fall of the column's height twice over, and the spreading:
+        // at most 1.5 s × √(H0 / 0.1 m), ended at rest.
+        s.time.steps = (1.5 * (h0 / 0.1).sqrt() / s.time.dt).ceil() as usize;
+        s.time.stop_at_rest = Some(REST);
+        let opts = RunOptions {
+            out: cli.out.join("runs"),
+            parts: 1,
+            progress: false,
+            resume: false,
+        };
+        let t = std::time::Instant::now();
+        let sum = run(&s, &path, &opts, &pfem::parallel::Serial)?;
+        let wall = t.elapsed().as_secs_f64();
+        let g = &sum["granular_column"];
+        let r = g["normalised_runout"].as_f64().unwrap_or(f64::NAN);
+        let lube = g["lube_normalised_runout"].as_f64().unwrap_or(f64::NAN);
+        let height = g["final_height"].as_f64().unwrap_or(f64::NAN) / l0;
+        let lube_h = if a < 1.15 { a } else { a.powf(0.4) };
+        let area = sum["area_final"].as_f64().unwrap_or(f64::NAN)
+            / sum["area_initial"].as_f64().unwrap_or(f64::NAN)
+            - 1.0;
+        let row = format!(
+            "| {a} | {} | {} | {:.3} | {} | {r:.3} | {lube:.3} | {height:.3} | {lube_h:.3} | {:+.2} | {wall:.1} |",
+            sum["particles"],
+            sum["steps"],
+            sum["time"].as_f64().unwrap_or(f64::NAN),
+            sum["stopped_at_rest"],
+            100.0 * area,
+        );
+        eprintln!("{row}");
+        let _ = writeln!(table, "{row}");
+        if a < 1.8 {
+            low.push((a, r));
+        } else if a > 2.8 {
+            high.push((a, r));
+        }
+        heights.push((a, height));
+    }
+    let (lam1, n1) = (prefactor(&low, 1.0), exponent(&low));
+    let (lam2, n2) = (prefactor(&high, 2.0 / 3.0), exponent(&high));
+    let spread = |pts: &[(f64, f64)], lam: f64, n: f64| {
+        pts.iter()
+            .map(|&(a, r)| (r / (lam * a.powf(n)) - 1.0).abs())
+            .fold(0.0, f64::max)
+    };
+    let _ = writeln!(
+        table,
+        "\nFits (least squares): a < 1.8: (L∞−L0)/L0 = {lam1:.3}·a (Lube 1.2, up to ~1.8 in other experiments), \
+         largest deviation from the fit {:.1} %, free exponent {n1:.3} (Lube 1); \
+         a > 2.8: {lam2:.3}·a^(2/3) (Lube 1.9), largest deviation {:.1} %, free exponent {n2:.3} (Lube 2/3).",
+        100.0 * spread(&low, lam1, 1.0),
+        100.0 * spread(&high, lam2, 2.0 / 3.0),
+    );
+    println!("{table}");
+    let md = write_table(cli, "aspect", &table)?;
+    let png = cli.out.join("aspect.png");
+    let (lo, hi) = (ratios[0], ratios[ratios.len() - 1]);
+    let curve = |name: String, f: &dyn Fn(f64) -> f64, from: f64, to: f64| Series2 {
+        name,
+        points: (0..=20)
+            .map(|k| from * (to / from).powf(k as f64 / 20.0))
+            .map(|a| (a, f(a)))
+            .collect(),
+    };
+    let series = vec![
+        Series2 {
+            name: "pfem runout (L∞−L0)/L0".into(),
+            points: low.iter().chain(&high).cloned().collect(),
+        },
+        curve("Lube 1.2·a".into(), &|a| 1.2 * a, lo, 1.8),
+        curve(format!("fit {lam1:.2}·a"), &|a| lam1 * a, lo, 1.8),
+        curve(
+            "Lube 1.9·a^(2/3)".into(),
+            &|a| 1.9 * a.powf(2.0 / 3.0),
+            2.8,
+            hi,
+        ),
+        Series2 {
+            name: "pfem H∞/L0".into(),
+            points: heights.clone(),
+        },
+        curve(
+            "Lube H∞/L0 = a, a^0.4".into(),
+            &|a| if a < 1.15 { a } else { a.powf(0.4) },
+            lo,
+            hi,
+        ),
+    ];
+    line_chart(
+        &png,
+        &format!("Column collapse against aspect ratio (L0/h = {per_width}, ψ = 0)"),
+        "aspect ratio a = H0/L0",
+        "(L∞ − L0)/L0, H∞/L0",
+        &series,
+        true,
+        true,
+    )?;
+    println!("wrote {} and {}", md.display(), png.display());
+    Ok(())
+}
+
+/// Kinetic-energy fraction of its peak below which `aspect` calls a column
+/// at rest.
+const REST: f64 = 0.002;
 
 /// Writes a benchmark's markdown table to `OUT/NAME.md`; returns the path.
 fn write_table(cli: &Cli, name: &str, table: &str) -> Result<PathBuf, pfem::Error> {
