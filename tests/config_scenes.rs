@@ -52,6 +52,8 @@ const BAD: &[(&str, &str)] = &[
     ("tresca_with_friction", "materials[0].friction_angle"),
     ("dt_negative", "time.dt"),
     ("steps_zero", "time.steps"),
+    ("stop_at_rest_above_one", "time.stop_at_rest"),
+    ("stop_at_rest_quasi_static", "time.stop_at_rest"),
     ("wrong_type", "time.steps"),
     ("missing_section", "time"),
     ("alpha_out_of_range", "mesh.alpha"),

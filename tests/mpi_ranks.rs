@@ -162,8 +162,8 @@ const COLUMN_STEPS: usize = 24;
 #[test]
 fn column_two_ranks_match_one_process() {
     let text = std::fs::read_to_string("configs/column_collapse.toml").unwrap();
-    assert!(text.contains("steps = 400\n"));
-    let text = text.replace("steps = 400\n", &format!("steps = {COLUMN_STEPS}\n"));
+    assert!(text.contains("steps = 500\n"));
+    let text = text.replace("steps = 500\n", &format!("steps = {COLUMN_STEPS}\n"));
     let scene = Path::new(env!("CARGO_TARGET_TMPDIR")).join("column_collapse_short.toml");
     std::fs::write(&scene, text).unwrap();
     let d = ranks_match_parts("column", &scene);

@@ -512,14 +512,16 @@ fn aspect(cli: &Cli) -> Result<(), pfem::Error> {
     let per_width = if cli.full { 20.0 } else { 10.0 };
     let l0 = 0.1;
     let h = l0 / per_width;
-    // At least five rows of particles in the shortest column.
+    // At least five rows of particles in the shortest column. At L0/h = 20
+    // the columns of a ≥ 3 (1,260 particles and more, run to rest) take
+    // hours on two cores: --full covers the first regime only.
     let ratios: &[f64] = if cli.full {
-        &[0.25, 0.5, 0.75, 1.0, 1.5, 3.0, 4.0]
+        &[0.25, 0.5, 0.75, 1.0, 1.5]
     } else {
         &[0.5, 0.75, 1.0, 1.5, 3.0, 4.0]
     };
     let mut table = format!(
-        "L0 = {l0} m, h = L0/{per_width} = {h} m, Δt = {} s, φ = {}°, ψ = 0, run to rest (kinetic energy < {} of its peak)\n\n\
+        "L0 = {l0} m, h = L0/{per_width} = {h} m, Δt = {} s, φ = {}°, ψ = 0, run to rest (kinetic energy < {:e} of its peak)\n\n\
          | a | particles | steps | end time s | at rest | (L∞−L0)/L0 | Lube | H∞/L0 | Lube | area change % | wall s |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
         base.time.dt, base.materials[0].friction_angle, REST
     );
@@ -582,7 +584,11 @@ fn aspect(cli: &Cli) -> Result<(), pfem::Error> {
         heights.push((a, height));
     }
     let (lam1, n1) = (prefactor(&low, 1.0), exponent(&low));
-    let (lam2, n2) = (prefactor(&high, 2.0 / 3.0), exponent(&high));
+    let (lam2, n2) = if high.len() >= 2 {
+        (prefactor(&high, 2.0 / 3.0), exponent(&high))
+    } else {
+        (f64::NAN, f64::NAN)
+    };
     let spread = |pts: &[(f64, f64)], lam: f64, n: f64| {
         pts.iter()
             .map(|&(a, r)| (r / (lam * a.powf(n)) - 1.0).abs())
@@ -646,7 +652,7 @@ fn aspect(cli: &Cli) -> Result<(), pfem::Error> {
 
 /// Kinetic-energy fraction of its peak below which `aspect` calls a column
 /// at rest.
-const REST: f64 = 0.002;
+const REST: f64 = 1e-6;
 
 /// Writes a benchmark's markdown table to `OUT/NAME.md`; returns the path.
 fn write_table(cli: &Cli, name: &str, table: &str) -> Result<PathBuf, pfem::Error> {

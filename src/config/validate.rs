@@ -186,7 +186,7 @@ impl<'a> Checker<'a> {
                         "stop_at_rest is a fraction of the peak kinetic energy in (0, 1), got {r}"
                     )
                 },
-                "use e.g. stop_at_rest = 0.002, or remove the key to run all steps",
+                "use e.g. stop_at_rest = 1e-6 (a rigid-plastic deposit at rest has no kinetic energy), or remove the key to run all steps",
             );
             self.require(
                 s.mode == Mode::Dynamic,
