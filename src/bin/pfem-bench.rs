@@ -594,14 +594,20 @@ fn aspect(cli: &Cli) -> Result<(), pfem::Error> {
             .map(|&(a, r)| (r / (lam * a.powf(n)) - 1.0).abs())
             .fold(0.0, f64::max)
     };
-    let _ = writeln!(
+    let _ = write!(
         table,
         "\nFits (least squares): a < 1.8: (L∞−L0)/L0 = {lam1:.3}·a (Lube 1.2, up to ~1.8 in other experiments), \
-         largest deviation from the fit {:.1} %, free exponent {n1:.3} (Lube 1); \
-         a > 2.8: {lam2:.3}·a^(2/3) (Lube 1.9), largest deviation {:.1} %, free exponent {n2:.3} (Lube 2/3).",
+         largest deviation from the fit {:.1} %, free exponent {n1:.3} (Lube 1)",
         100.0 * spread(&low, lam1, 1.0),
-        100.0 * spread(&high, lam2, 2.0 / 3.0),
     );
+    if high.len() >= 2 {
+        let _ = write!(
+            table,
+            "; a > 2.8: {lam2:.3}·a^(2/3) (Lube 1.9), largest deviation {:.1} %, free exponent {n2:.3} (Lube 2/3)",
+            100.0 * spread(&high, lam2, 2.0 / 3.0),
+        );
+    }
+    let _ = writeln!(table, ".");
     println!("{table}");
     let md = write_table(cli, "aspect", &table)?;
     let png = cli.out.join("aspect.png");
@@ -613,19 +619,23 @@ fn aspect(cli: &Cli) -> Result<(), pfem::Error> {
             .map(|a| (a, f(a)))
             .collect(),
     };
-    let series = vec![
+    let mut series = vec![
         Series2 {
             name: "pfem runout (L∞−L0)/L0".into(),
             points: low.iter().chain(&high).cloned().collect(),
         },
         curve("Lube 1.2·a".into(), &|a| 1.2 * a, lo, 1.8),
         curve(format!("fit {lam1:.2}·a"), &|a| lam1 * a, lo, 1.8),
-        curve(
+    ];
+    if hi > 2.8 {
+        series.push(curve(
             "Lube 1.9·a^(2/3)".into(),
             &|a| 1.9 * a.powf(2.0 / 3.0),
             2.8,
             hi,
-        ),
+        ));
+    }
+    series.extend([
         Series2 {
             name: "pfem H∞/L0".into(),
             points: heights.clone(),
@@ -636,7 +646,7 @@ fn aspect(cli: &Cli) -> Result<(), pfem::Error> {
             lo,
             hi,
         ),
-    ];
+    ]);
     line_chart(
         &png,
         &format!("Column collapse against aspect ratio (L0/h = {per_width}, ψ = 0)"),
