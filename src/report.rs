@@ -123,6 +123,15 @@ impl ColumnReport {
         let ids = (0..p.len()).filter(|&i| p.body[i] == self.body && meshed[i]);
         let runout = ids.clone().map(|i| p.pos[i][0]).fold(f64::MIN, f64::max) - self.x0;
         let height = ids.map(|i| p.pos[i][1]).fold(f64::MIN, f64::max) - self.y0;
+        // The fronts behind which 99 % and 95 % of the column's area lie
+        // (every particle, in the mesh or not, weighted by h²): they do not
+        // hang on whether the last particles of a thin front are in a
+        // triangle.
+        let all: Vec<(f64, f64)> = (0..p.len())
+            .filter(|&i| p.body[i] == self.body)
+            .map(|i| (p.pos[i][0], state.spacing[i] * state.spacing[i]))
+            .collect();
+        let front = |q: f64| (weighted_quantile(&all, q) - self.x0 - self.l0) / self.l0;
         let a = self.h0 / self.l0;
         let lube = if a < 1.8 {
             1.2 * a
@@ -136,11 +145,29 @@ impl ColumnReport {
             "runout": runout,
             "final_height": height,
             "normalised_runout": (runout - self.l0) / self.l0,
+            "normalised_front_99": front(0.99),
+            "normalised_front_95": front(0.95),
             "lube_normalised_runout": lube,
             "final_height_over_initial": height / self.h0,
             "failure_angle_deg": failure_angle,
         })
     }
+}
+
+/// The smallest x such that the weights of the points at or before it make
+/// up at least the fraction `q` of the total (`points`: (x, weight)).
+pub fn weighted_quantile(points: &[(f64, f64)], q: f64) -> f64 {
+    let mut sorted = points.to_vec();
+    sorted.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let total: f64 = sorted.iter().map(|p| p.1).sum();
+    let mut acc = 0.0;
+    for &(x, w) in &sorted {
+        acc += w;
+        if acc >= q * total {
+            return x;
+        }
+    }
+    sorted.last().map_or(f64::NAN, |p| p.0)
 }
 
 /// Angle (degrees, to the horizontal) of the plane through the toe `toe`
@@ -534,6 +561,19 @@ mod tests {
     /// quantised to `atan(H/(k·h))`: 45.0°, 48.0°, 51.3°, 55.0°, 59.0°.
     /// (60° is a lattice direction: the plane then runs through particles,
     /// and which side they fall is a tie.)
+    /// 100 unit-weight points at x = 1 … 100: the 95 % point is x = 95 and
+    /// the 99 % point x = 99; a heavy point moves the quantile to itself.
+    #[test]
+    fn weighted_quantile_counts_weights() {
+        let mut pts: Vec<(f64, f64)> = (1..=100).rev().map(|k| (k as f64, 1.0)).collect();
+        assert_eq!(super::weighted_quantile(&pts, 0.95), 95.0);
+        assert_eq!(super::weighted_quantile(&pts, 0.99), 99.0);
+        assert_eq!(super::weighted_quantile(&pts, 1.0), 100.0);
+        pts.push((0.5, 900.0));
+        assert_eq!(super::weighted_quantile(&pts, 0.9), 0.5);
+        assert_eq!(super::weighted_quantile(&pts, 0.95), 50.0);
+    }
+
     #[test]
     fn failure_plane_angle_recovers_a_wedge() {
         let (h, width, height) = (0.01, 0.2, 0.1);
