@@ -22,7 +22,7 @@
 //! materials, up to about 1.8 for the first in other experiments), H∞/L0 = a
 //! below 1.15 and a^0.4 beyond. Every column has the same L0/h, so the
 //! resolution is the same in L0 units; each is run to rest. Fits the
-//! prefactors and the exponents. a = 0.5 … 6 at L0/h = 10; with --full,
+//! prefactors and the exponents. a = 0.5 … 4 at L0/h = 10; with --full,
 //! a = 0.25 … 1.5 at L0/h = 20.
 //!
 //! `pfem-bench solvers [--out DIR]`: Clarabel's QDLDL against faer's sparse
@@ -519,7 +519,7 @@ fn aspect(cli: &Cli) -> Result<(), pfem::Error> {
     let ratios: &[f64] = if cli.full {
         &[0.25, 0.5, 0.75, 1.0, 1.5]
     } else {
-        &[0.5, 0.75, 1.0, 1.5, 3.0, 4.0, 6.0]
+        &[0.5, 0.75, 1.0, 1.5, 3.0, 4.0]
     };
     let mut table = format!(
         "L0 = {l0} m, h = L0/{per_width} = {h} m, Δt = {} s, φ = {}°, ψ = 0, run to rest (kinetic energy < {:e} of its peak)\n\n\
