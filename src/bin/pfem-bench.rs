@@ -170,7 +170,7 @@ fn footing(cli: &Cli) -> Result<(), pfem::Error> {
         let cloud = if c.graded { "graded" } else { "uniform" };
         match result {
             Ok(sum) => {
-                let nc = sum["bearing_capacity_factor"].as_f64().unwrap_or(f64::NAN);
+                let nc = num(&sum["bearing_capacity_factor"]);
                 let err = (nc - exact) / exact;
                 let _ = writeln!(
                     table,
@@ -336,30 +336,17 @@ fn column(cli: &Cli) -> Result<(), pfem::Error> {
             points: vec![],
         };
         for h in [0.02, 0.015, 0.01] {
-            let mut s = base.clone();
-            s.output.vtk = false;
-            s.output.checkpoint_every = 0;
-            s.bodies[0].spacing = h;
+            let mut s = quiet(&base, h);
             s.time.dt = dt;
             s.time.steps = (duration / dt).round() as usize;
-            let opts = RunOptions {
-                out: cli.out.join("runs"),
-                parts: 1,
-                progress: false,
-                resume: false,
-            };
-            let t = std::time::Instant::now();
-            let sum = run(&s, &path, &opts, &pfem::parallel::Serial)?;
-            let wall = t.elapsed().as_secs_f64();
+            let (sum, wall) = run_timed(cli, &s, &path)?;
             let g = &sum["granular_column"];
-            let r = g["normalised_runout"].as_f64().unwrap_or(f64::NAN);
-            let lube = g["lube_normalised_runout"].as_f64().unwrap_or(f64::NAN);
+            let r = num(&g["normalised_runout"]);
+            let lube = num(&g["lube_normalised_runout"]);
             let err = (r - lube) / lube;
-            let area = sum["area_final"].as_f64().unwrap_or(f64::NAN)
-                / sum["area_initial"].as_f64().unwrap_or(f64::NAN)
-                - 1.0;
+            let area = area_change(&sum);
             // Solves of the pressure iteration, and steps that ended on its cap.
-            let hist_path = opts.out.join("history.csv");
+            let hist_path = runs_dir(cli).join("history.csv");
             let hist =
                 pfem::output::HistoryTable::read(&hist_path).ok_or_else(|| pfem::Error::Io {
                     path: hist_path.clone(),
@@ -378,11 +365,11 @@ fn column(cli: &Cli) -> Result<(), pfem::Error> {
                 "| {h} | {dt} | {} | {} | {:.3} | {} | {r:.3} | {lube:.3} | {:+.1} | {:.3} | {:.1} | {:+.2} | {solves} | {unconverged} | {wall:.1} |",
                 sum["particles"],
                 sum["steps"],
-                sum["time"].as_f64().unwrap_or(f64::NAN),
+                num(&sum["time"]),
                 sum["stopped_at_rest"],
                 100.0 * err,
-                g["final_height_over_initial"].as_f64().unwrap_or(f64::NAN),
-                g["failure_angle_deg"].as_f64().unwrap_or(f64::NAN),
+                num(&g["final_height_over_initial"]),
+                num(&g["failure_angle_deg"]),
                 100.0 * area,
             );
             s2.points.push((wall, 100.0 * err.abs().max(1e-3)));
@@ -431,22 +418,11 @@ fn failure_plane(cli: &Cli) -> Result<(), pfem::Error> {
         let mut particles = serde_json::Value::Null;
         let t = std::time::Instant::now();
         for (k, psi) in [0.0, phi].into_iter().enumerate() {
-            let mut s = base.clone();
-            s.output.vtk = false;
-            s.output.checkpoint_every = 0;
-            s.bodies[0].spacing = h;
+            let mut s = quiet(&base, h);
             s.time.steps = 1;
             s.materials[0].dilation_angle = Some(psi);
-            let opts = RunOptions {
-                out: cli.out.join("runs"),
-                parts: 1,
-                progress: false,
-                resume: false,
-            };
-            let sum = run(&s, &path, &opts, &pfem::parallel::Serial)?;
-            angles[k] = sum["granular_column"]["failure_angle_deg"]
-                .as_f64()
-                .unwrap_or(f64::NAN);
+            let (sum, _) = run_timed(cli, &s, &path)?;
+            angles[k] = num(&sum["granular_column"]["failure_angle_deg"]);
             particles = sum["particles"].clone();
             curves[k].points.push((h, angles[k]));
             eprint!(".");
@@ -509,7 +485,7 @@ fn aspect(cli: &Cli) -> Result<(), pfem::Error> {
     let path = PathBuf::from("configs/column_collapse.toml");
     let base = Scene::load(&path)?;
     std::fs::create_dir_all(&cli.out).map_err(io_err(&cli.out))?;
-    // L0/h = 10 (coarse; --full: 20) for every column; a = 0.25 … 4.
+    // L0/h = 10 (coarse; --full: 20) for every column.
     let per_width = if cli.full { 20.0 } else { 10.0 };
     let l0 = 0.1;
     let h = l0 / per_width;
@@ -529,10 +505,7 @@ fn aspect(cli: &Cli) -> Result<(), pfem::Error> {
     let (mut low, mut high, mut heights) = (vec![], vec![], vec![]);
     for &a in ratios {
         let h0 = a * l0;
-        let mut s = base.clone();
-        s.output.vtk = false;
-        s.output.checkpoint_every = 0;
-        s.bodies[0].spacing = h;
+        let mut s = quiet(&base, h);
         s.bodies[0].shape = Shape::Rectangle {
             min: [0.0, 0.0],
             max: [l0, h0],
@@ -550,28 +523,18 @@ fn aspect(cli: &Cli) -> Result<(), pfem::Error> {
         // at most 1.5 s × √(H0 / 0.1 m), ended at rest.
         s.time.steps = (1.5 * (h0 / 0.1).sqrt() / s.time.dt).ceil() as usize;
         s.time.stop_at_rest = Some(REST);
-        let opts = RunOptions {
-            out: cli.out.join("runs"),
-            parts: 1,
-            progress: false,
-            resume: false,
-        };
-        let t = std::time::Instant::now();
-        let sum = run(&s, &path, &opts, &pfem::parallel::Serial)?;
-        let wall = t.elapsed().as_secs_f64();
+        let (sum, wall) = run_timed(cli, &s, &path)?;
         let g = &sum["granular_column"];
-        let r = g["normalised_runout"].as_f64().unwrap_or(f64::NAN);
-        let lube = g["lube_normalised_runout"].as_f64().unwrap_or(f64::NAN);
-        let height = g["final_height"].as_f64().unwrap_or(f64::NAN) / l0;
+        let r = num(&g["normalised_runout"]);
+        let lube = num(&g["lube_normalised_runout"]);
+        let height = num(&g["final_height"]) / l0;
         let lube_h = if a < 1.15 { a } else { a.powf(0.4) };
-        let area = sum["area_final"].as_f64().unwrap_or(f64::NAN)
-            / sum["area_initial"].as_f64().unwrap_or(f64::NAN)
-            - 1.0;
+        let area = area_change(&sum);
         let row = format!(
             "| {a} | {} | {} | {:.3} | {} | {r:.3} | {lube:.3} | {height:.3} | {lube_h:.3} | {:+.2} | {wall:.1} |",
             sum["particles"],
             sum["steps"],
-            sum["time"].as_f64().unwrap_or(f64::NAN),
+            num(&sum["time"]),
             sum["stopped_at_rest"],
             100.0 * area,
         );
@@ -665,6 +628,49 @@ fn aspect(cli: &Cli) -> Result<(), pfem::Error> {
 /// at rest.
 const REST: f64 = 1e-6;
 
+/// A benchmark's copy of `base`: no VTK, no checkpoints, the first body at
+/// particle spacing `spacing`.
+fn quiet(base: &Scene, spacing: f64) -> Scene {
+    let mut s = base.clone();
+    s.output.vtk = false;
+    s.output.checkpoint_every = 0;
+    s.bodies[0].spacing = spacing;
+    s
+}
+
+/// Where the benchmarks' runs write: `OUT/runs`, each run over the last.
+fn runs_dir(cli: &Cli) -> PathBuf {
+    cli.out.join("runs")
+}
+
+/// Runs `scene` (loaded from `path`) in one process into [`runs_dir`];
+/// returns its summary and wall seconds.
+fn run_timed(
+    cli: &Cli,
+    scene: &Scene,
+    path: &Path,
+) -> Result<(serde_json::Value, f64), pfem::Error> {
+    let opts = RunOptions {
+        out: runs_dir(cli),
+        parts: 1,
+        progress: false,
+        resume: false,
+    };
+    let t = std::time::Instant::now();
+    let sum = run(scene, path, &opts, &pfem::parallel::Serial)?;
+    Ok((sum, t.elapsed().as_secs_f64()))
+}
+
+/// A summary number, NaN where it is missing or null.
+fn num(v: &serde_json::Value) -> f64 {
+    v.as_f64().unwrap_or(f64::NAN)
+}
+
+/// Relative change of the mesh area over a run, from its summary.
+fn area_change(sum: &serde_json::Value) -> f64 {
+    num(&sum["area_final"]) / num(&sum["area_initial"]) - 1.0
+}
+
 /// Writes a benchmark's markdown table to `OUT/NAME.md`; returns the path.
 fn write_table(cli: &Cli, name: &str, table: &str) -> Result<PathBuf, pfem::Error> {
     let md = cli.out.join(format!("{name}.md"));
@@ -731,7 +737,7 @@ fn ranks(cli: &Cli) -> Result<(), pfem::Error> {
         let sum: serde_json::Value =
             serde_json::from_slice(&std::fs::read(&sf).map_err(io_err(&sf))?)
                 .expect("summary.json parses");
-        let wall = t["wall_seconds"].as_f64().unwrap_or(f64::NAN);
+        let wall = num(&t["wall_seconds"]);
         let per_rank = t["per_rank"].as_array().cloned().unwrap_or_default();
         let local = per_rank
             .iter()
@@ -740,7 +746,7 @@ fn ranks(cli: &Cli) -> Result<(), pfem::Error> {
                     + p["seconds_assemble"].as_f64().unwrap_or(0.0)
             })
             .fold(0.0, f64::max);
-        let solve = t["seconds_solve"].as_f64().unwrap_or(f64::NAN);
+        let solve = num(&t["seconds_solve"]);
         let (w1, l1) = *base.get_or_insert((wall, local));
         let _ = writeln!(
             table,
