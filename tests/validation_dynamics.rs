@@ -280,8 +280,9 @@ fn sliding_block_decelerates_at_mu_g_and_stops_after_v0_squared_over_2_mu_g() {
 /// that is within a step of the exact stop at v₀/(μg) = 0.5097 s, well
 /// before the 140 steps (0.7 s) the scene allows. The block is then at rest,
 /// so it lies where the run of all 140 steps leaves it: x to 1e-9 m; in y it
-/// may still settle by the last sliding gap μ|v_t|Δt < μv₀Δt (measured
-/// 6e-7 m).
+/// may still settle by the last sliding gap μ|v_t|Δt, where the last
+/// sliding step's speed is at most its loss μgΔt: below μ²gΔt² = 2.2e-5 m
+/// (measured 6e-7 m).
 #[test]
 fn run_to_rest_ends_the_sliding_block_within_a_step_of_v0_over_mu_g() {
     let mut base = Scene::load(Path::new("tests/scenes/dyn_sliding_block.toml")).unwrap();
@@ -310,7 +311,7 @@ fn run_to_rest_ends_the_sliding_block_within_a_step_of_v0_over_mu_g() {
         vec2(&full["bodies"][0]["centroid"]),
         vec2(&rest["bodies"][0]["centroid"]),
     );
-    let settle = mu * base.bodies[0].velocity[0] * dt;
+    let settle = mu * mu * G * dt * dt;
     assert!(
         (c_full[0] - c_rest[0]).abs() < 1e-9 && (c_full[1] - c_rest[1]).abs() < settle,
         "centroid {c_rest:?} against {c_full:?} after all steps"
