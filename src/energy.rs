@@ -2,7 +2,7 @@
 //!
 //! Multiplying the step's optimality conditions by the solved velocities
 //! (`P x + q + Aᵀz = 0` times `x`, with `zᵀs = 0`) gives, for the
-//! backward-Euler velocity-form program of DESIGN.md §2,
+//! backward-Euler velocity-form program of docs/design.md §2.7,
 //!
 //! `(v − vₙ)ᵀM v = Δt·(fᵀv + W_driven − D_plastic − D_contact)`,
 //!

@@ -10,7 +10,7 @@
 //!
 //! Tolerances are relative to [`Shape::size`], the diagonal of the bounding box.
 
-use crate::config::{Point, Shape};
+use crate::scene::{Point, Shape};
 
 /// Relative tolerance (× [`Shape::size`]) below which a point counts as lying
 /// on the boundary, or as coinciding with a vertex.

@@ -16,8 +16,12 @@ pub mod energy;
 pub mod error;
 pub mod mesh;
 pub mod program;
+pub mod record;
 pub mod rigid;
+pub mod scene;
 pub mod solve;
+pub mod state;
+pub mod step;
 
 pub use error::Error;
 pub mod geometry;

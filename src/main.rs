@@ -6,8 +6,10 @@
 
 use clap::{Parser, Subcommand};
 use pfem::config::Scene;
-use pfem::driver::{self, RunOptions, State};
+use pfem::driver::{self, RunOptions};
 use pfem::parallel::{Comm, Serial};
+use pfem::state::State;
+use pfem::step::{self, Context};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -137,13 +139,12 @@ fn run(
         progress: !quiet,
         resume: resuming,
     };
-    let summary = driver::run(&scene, &path, &opts, comm)?;
-    if !comm.is_root() {
+    let Some(summary) = driver::run(&scene, &path, &opts, comm)? else {
         return Ok(());
-    }
+    };
     println!(
         "{}",
-        serde_json::to_string_pretty(&summary).unwrap_or_default()
+        serde_json::to_string_pretty(&driver::summary_value(&summary)).unwrap_or_default()
     );
     println!("wrote {}", out.display());
     Ok(())
@@ -155,8 +156,9 @@ fn check(path: PathBuf, comm: &dyn Comm) -> Result<(), pfem::Error> {
         return Ok(());
     }
     let state = State::new(&scene);
-    let prep = driver::prepare(&scene, &state, 1, scene.time.dt, &state.pressure, &Serial);
-    let p = &prep.program;
+    let ctx = Context::new(&scene, 1, &Serial);
+    let (mesh, asm) = step::prepare(&ctx, &state, scene.time.dt, &state.pressure);
+    let p = &asm.program;
     let text = format!(
         "scene       {} ({})\n\
          mode        {:?}, element {:?}, {} step(s) of dt = {}\n\
@@ -175,13 +177,13 @@ fn check(path: PathBuf, comm: &dyn Comm) -> Result<(), pfem::Error> {
         scene.time.steps,
         scene.time.dt,
         state.particles.len(),
-        prep.elements.len(),
-        prep.contacts.len(),
+        mesh.elements.len(),
+        asm.contacts.len(),
         p.cones.len(),
         p.n(),
         p.m(),
         p.nnz(),
-        prep.area,
+        mesh.area,
     );
     // `pfem check … | head` closes the pipe early: not an error of the scene.
     let mut out = std::io::stdout().lock();

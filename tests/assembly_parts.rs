@@ -1,10 +1,11 @@
 //! Decomposition invariance: the global conic program gathered from P
 //! in-process parts is the same bytes as the one from a single part, and so
-//! is the solution (DESIGN.md §6).
+//! is the solution (docs/design.md §6).
 
 use pfem::config::Scene;
-use pfem::driver::{prepare, Prepared, State};
 use pfem::solve::solve;
+use pfem::state::State;
+use pfem::step::{prepare, Assembled, Context, Mesh};
 use std::path::Path;
 
 fn scene() -> Scene {
@@ -12,15 +13,9 @@ fn scene() -> Scene {
 }
 
 /// The first step's mesh and program with `parts` in-process parts.
-fn prepared(s: &Scene, state: &State, parts: usize) -> Prepared {
-    prepare(
-        s,
-        state,
-        parts,
-        s.time.dt,
-        &state.pressure,
-        &pfem::parallel::Serial,
-    )
+fn prepared(s: &Scene, state: &State, parts: usize) -> (Mesh, Assembled) {
+    let ctx = Context::new(s, parts, &pfem::parallel::Serial);
+    prepare(&ctx, state, s.time.dt, &state.pressure)
 }
 
 #[test]
@@ -29,18 +24,18 @@ fn program_from_three_parts_is_byte_identical_to_one_part() {
     let state = State::new(&s);
     let one = prepared(&s, &state, 1);
     assert!(
-        one.program.n() > 1000,
+        one.1.program.n() > 1000,
         "a real problem: {} unknowns",
-        one.program.n()
+        one.1.program.n()
     );
     for parts in [2, 3, 7] {
         let many = prepared(&s, &state, parts);
         assert_eq!(
-            one.triangles, many.triangles,
+            one.0.triangles, many.0.triangles,
             "mesh differs for P = {parts}"
         );
         assert!(
-            one.program.same_bits(&many.program),
+            one.1.program.same_bits(&many.1.program),
             "program differs for P = {parts}"
         );
     }
@@ -50,8 +45,8 @@ fn program_from_three_parts_is_byte_identical_to_one_part() {
 fn solution_from_three_parts_is_byte_identical_to_one_part() {
     let s = scene();
     let state = State::new(&s);
-    let a = solve(&prepared(&s, &state, 1).program, &s.solver).unwrap();
-    let b = solve(&prepared(&s, &state, 3).program, &s.solver).unwrap();
+    let a = solve(&prepared(&s, &state, 1).1.program, &s.solver).unwrap();
+    let b = solve(&prepared(&s, &state, 3).1.program, &s.solver).unwrap();
     let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
     assert_eq!(bits(&a.x), bits(&b.x));
     assert_eq!(bits(&a.z), bits(&b.z));

@@ -28,11 +28,11 @@ fn smooth_wall_force_is_normal_and_no_force_pair_builds_up() {
         &pfem::parallel::Serial,
     )
     .unwrap();
-    let text = std::fs::read_to_string(out.join("history.csv")).unwrap();
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
-    let (wfx, wfy, ffy) = (col("wall_fx"), col("wall_fy"), col("floor_fy"));
+    let history = pfem::output::HistoryFile::read(&out.join("history.csv")).unwrap();
+    let (wall, floor) = (
+        history.body("wall").unwrap(),
+        history.body("floor").unwrap(),
+    );
     let body = &scene.bodies[0];
     let (lo, hi) = match body.shape {
         pfem::config::Shape::Rectangle { min, max } => (min, max),
@@ -40,24 +40,24 @@ fn smooth_wall_force_is_normal_and_no_force_pair_builds_up() {
     };
     let weight = scene.materials[0].density * 9.81 * (hi[0] - lo[0]) * (hi[1] - lo[1]);
     let mut rows = 0;
-    for line in lines {
-        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+    for r in &history.records {
+        let (w, f) = (r.bodies[wall].force, r.bodies[floor].force);
         assert_eq!(
-            v[wfy], 0.0,
+            w[1], 0.0,
             "step {}: a smooth vertical wall felt a vertical force",
-            v[0]
+            r.step
         );
         assert!(
-            v[wfx].abs() < weight,
+            w[0].abs() < weight,
             "step {}: wall force {} against a weight of {weight}",
-            v[0],
-            v[wfx]
+            r.step,
+            w[0]
         );
         assert!(
-            v[ffy].abs() < 5.0 * weight,
+            f[1].abs() < 5.0 * weight,
             "step {}: floor force {} against a weight of {weight}",
-            v[0],
-            v[ffy]
+            r.step,
+            f[1]
         );
         rows += 1;
     }

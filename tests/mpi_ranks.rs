@@ -167,7 +167,10 @@ fn column_two_ranks_match_one_process() {
     let scene = Path::new(env!("CARGO_TARGET_TMPDIR")).join("column_collapse_short.toml");
     std::fs::write(&scene, text).unwrap();
     let d = ranks_match_parts("column", &scene);
-    assert_eq!(read_history(&d.join("history.csv")).1.len(), COLUMN_STEPS);
+    assert_eq!(
+        read_history(&d.join("history.csv")).records.len(),
+        COLUMN_STEPS
+    );
     pvtu_has_every_particle(&d, COLUMN_STEPS);
 }
 

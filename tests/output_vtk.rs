@@ -3,6 +3,7 @@
 //! chart files checked byte for byte or value for value.
 
 use pfem::output::*;
+use pfem::record::{BodyRecord, EnergyRecord, StepRecord};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use vtkio::model::{
@@ -404,56 +405,104 @@ fn pvd_escapes_names_and_rejects_non_finite_times() {
 fn history_csv_round_trips_exactly() {
     let dir = test_dir("history");
     let path = dir.join("history.csv");
-    let columns = ["step", "time", "dt", "kinetic_energy"];
-    let rows = [
-        [0.0, 0.0, 0.1, 1.0 / 3.0],
-        [1.0, 0.1, 1e-300, f64::MAX],
-        [2.0, 0.1 + 0.2, f64::MIN_POSITIVE, -2.5e-17],
-        [3.0, 1e21, -0.0, 6.02214076e23],
+    let reals = [
+        1.0 / 3.0,
+        1e-300,
+        f64::MAX,
+        0.1 + 0.2,
+        f64::MIN_POSITIVE,
+        -2.5e-17,
+        1e21,
+        -0.0,
+        6.02214076e23,
     ];
-    let mut h = History::create(&path, &columns).unwrap();
-    for r in &rows {
-        h.row(r).unwrap();
+    // Record k carries the extreme values in rotation through every field.
+    let record = |k: usize| {
+        let v = |i: usize| reals[(k + i) % reals.len()];
+        StepRecord {
+            step: k + 1,
+            time: v(0),
+            dt: v(1),
+            retries: k as u32,
+            particles: 100 + k,
+            elements: 200 + k,
+            area: v(2),
+            kinetic_energy: v(3),
+            ipm_iterations: 17,
+            pressure_iterations: 1,
+            pressure_change: v(4),
+            bodies: vec![BodyRecord {
+                x: [v(5), v(6)],
+                force: [v(7), v(8)],
+                centroid: [v(0), v(1)],
+                displacement: [v(2), v(3)],
+                velocity: [v(4), v(5)],
+                omega: v(6),
+                angle: v(7),
+                moment: v(8),
+            }],
+            energy: EnergyRecord {
+                residual: v(1),
+                misfit: v(2),
+                ..EnergyRecord::default()
+            },
+        }
+    };
+    let names = vec!["footing".to_string()];
+    let mut h = History::create(&path, &names).unwrap();
+    let written: Vec<StepRecord> = (0..reals.len()).map(record).collect();
+    for r in &written {
+        h.push(r).unwrap();
     }
-    let err = h.row(&[1.0, 2.0]).unwrap_err();
+    let mut wrong = record(0);
+    wrong.bodies.clear();
+    let err = h.push(&wrong).unwrap_err();
     assert!(
         matches!(
             err,
             OutputError::ColumnCount {
-                expected: 4,
-                found: 2,
+                expected: 35,
+                found: 22,
                 ..
             }
         ),
         "{err}"
     );
-    assert_eq!(h.rows(), 4);
-    // Flushed per row: readable while `h` is still open.
-    let text = std::fs::read_to_string(&path).unwrap();
-    let mut lines = text.lines();
-    assert_eq!(lines.next().unwrap(), "step,time,dt,kinetic_energy");
-    let parsed: Vec<Vec<f64>> = lines
-        .map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap()).collect())
-        .collect();
-    assert_eq!(parsed.len(), rows.len());
-    for (got, want) in parsed.iter().zip(&rows) {
-        let got_bits: Vec<u64> = got.iter().map(|v| v.to_bits()).collect();
-        let want_bits: Vec<u64> = want.iter().map(|v| v.to_bits()).collect();
-        assert_eq!(got_bits, want_bits);
+    assert_eq!(h.rows(), reals.len());
+    // Flushed per row: readable while `h` is still open, bit for bit.
+    let back = HistoryFile::read(&path).unwrap();
+    assert_eq!(back.bodies, names);
+    let bits = |r: &StepRecord| -> Vec<u64> {
+        let mut v = vec![r.time, r.dt, r.area, r.kinetic_energy, r.pressure_change];
+        let b = &r.bodies[0];
+        v.extend(
+            b.x.iter()
+                .chain(&b.force)
+                .chain(&b.centroid)
+                .chain(&b.displacement),
+        );
+        v.extend(b.velocity.iter().chain(&[b.omega, b.angle, b.moment]));
+        v.extend([r.energy.residual, r.energy.misfit]);
+        v.iter().map(|x| x.to_bits()).collect()
+    };
+    assert_eq!(back.records, written);
+    for (got, want) in back.records.iter().zip(&written) {
+        assert_eq!(bits(got), bits(want));
     }
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.starts_with("step,time,dt,retries,particles,elements,area,kinetic_energy,"));
+    assert!(text.contains(",footing_x,footing_y,footing_fx,"));
     assert!(
         !text.lines().skip(1).any(|l| l.contains('e')),
         "values must be written without exponents: {text}"
     );
     drop(h);
-    assert!(matches!(
-        History::create(&path, &["a,b"]),
-        Err(OutputError::InvalidData { .. })
-    ));
-    assert!(matches!(
-        History::create(&path, &[]),
-        Err(OutputError::InvalidData { .. })
-    ));
+    for bad in ["a,b", "a\"b", "line\nbreak"] {
+        assert!(matches!(
+            History::create(&path, &[bad.to_string()]),
+            Err(OutputError::InvalidData { .. })
+        ));
+    }
 }
 
 #[test]

@@ -58,7 +58,7 @@ fn assert_same_outputs(a: &Path, b: &Path) {
     assert_history_equal(a, b);
     for d in [a, b] {
         assert_eq!(
-            read_history(&d.join("history.csv")).1.len(),
+            read_history(&d.join("history.csv")).records.len(),
             STEPS,
             "{}: history.csv rows",
             d.display()
@@ -97,14 +97,11 @@ fn nonassociated_column_three_parts_match_one_part() {
     let three = run_scene(SCENE_PSI0, "psi0_parts3", 3);
     assert_same_outputs(&one, &three);
     // The scene does exercise the iteration: some steps need more than one solve.
-    let (header, rows) = read_history(&one.join("history.csv"));
-    let k = header
+    let history = read_history(&one.join("history.csv"));
+    let most = history
+        .records
         .iter()
-        .position(|c| c == "pressure_iterations")
-        .unwrap();
-    let most = rows
-        .iter()
-        .map(|r| r[k].parse::<u32>().unwrap())
+        .map(|r| r.pressure_iterations)
         .max()
         .unwrap();
     assert!(most > 1, "at most {most} solves a step");

@@ -7,6 +7,8 @@ mod common;
 
 use common::*;
 use pfem::config::Shape;
+use pfem::record::StepRecord;
+use pfem::report::Summary;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -36,22 +38,18 @@ fn run(scene: &str, name: &str, parts: usize) -> PathBuf {
     out
 }
 
-/// The named columns of history.csv as numbers.
-fn columns(dir: &Path, names: &[&str]) -> Vec<Vec<f64>> {
-    let (h, rows) = read_history(&dir.join("history.csv"));
-    names
+/// Per-step values of a run, one list per accessor (`b`: the index of
+/// rigid body `body` in the records).
+fn columns(dir: &Path, body: &str, fields: &[fn(&StepRecord, usize) -> f64]) -> Vec<Vec<f64>> {
+    let h = read_history(&dir.join("history.csv"));
+    let b = h.body(body).unwrap_or_else(|| panic!("no body {body}"));
+    fields
         .iter()
-        .map(|n| {
-            let k = h
-                .iter()
-                .position(|c| c == n)
-                .unwrap_or_else(|| panic!("no column {n}"));
-            rows.iter().map(|r| r[k].parse::<f64>().unwrap()).collect()
-        })
+        .map(|f| h.records.iter().map(|r| f(r, b)).collect())
         .collect()
 }
 
-fn summary(dir: &Path) -> serde_json::Value {
+fn summary(dir: &Path) -> Summary {
     serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
 }
 
@@ -67,7 +65,13 @@ fn footing_penetration_starts_at_prandtl_and_stays_smooth() {
     let dir = run(FOOTING, "footing1", 1);
     let c = columns(
         &dir,
-        &["footing_fy", "footing_dy", "area", "energy_residual"],
+        "footing",
+        &[
+            |r, b| r.bodies[b].force[1],
+            |r, b| r.bodies[b].displacement[1],
+            |r, _| r.area,
+            |r, _| r.energy.residual,
+        ],
     );
     let (f, d, area, res) = (&c[0], &c[1], &c[2], &c[3]);
     let first = f[0] / PRANDTL;
@@ -99,8 +103,8 @@ fn footing_penetration_starts_at_prandtl_and_stays_smooth() {
         assert!(*r <= 1e-6, "step {}: power balance residual {r}", k + 1);
     }
     let s = summary(&dir);
-    let p = &s["penetration"];
-    assert_eq!(p["first_contact_factor"].as_f64(), Some(f[0]));
+    let p = s.penetration.as_ref().expect("penetration");
+    assert_eq!(p.first_contact_factor, Some(f[0]));
     let png = std::fs::read(dir.join("force_displacement.png")).unwrap();
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
 }
@@ -126,21 +130,24 @@ const DROPPED: &str = "tests/scenes/dropped_small.toml";
 #[test]
 fn dropped_penetrator_energy_budget_closes_and_it_comes_to_rest() {
     let dir = run(DROPPED, "dropped1", 1);
-    let names = [
-        "energy_inertia",
-        "work_gravity_soil",
-        "work_gravity_bodies",
-        "work_applied",
-        "work_driven",
-        "dissipation_plastic",
-        "dissipation_contact",
-        "energy_kinetic_change",
-        "energy_numerical",
-        "penetrator_vy",
-        "penetrator_fy",
-        "dt",
-    ];
-    let c = columns(&dir, &names);
+    let c = columns(
+        &dir,
+        "penetrator",
+        &[
+            |r, _| r.energy.budget.inertia,
+            |r, _| r.energy.budget.work_gravity_soil,
+            |r, _| r.energy.budget.work_gravity_bodies,
+            |r, _| r.energy.budget.work_applied,
+            |r, _| r.energy.budget.work_driven,
+            |r, _| r.energy.budget.dissipation_plastic,
+            |r, _| r.energy.budget.dissipation_contact,
+            |r, _| r.energy.budget.kinetic_change,
+            |r, _| r.energy.budget.numerical_dissipation,
+            |r, b| r.bodies[b].velocity[1],
+            |r, b| r.bodies[b].force[1],
+            |r, _| r.dt,
+        ],
+    );
     let steps = c[0].len();
     let scale: Vec<f64> = (0..steps)
         .map(|k| (0..7).map(|i| c[i][k].abs()).sum())
@@ -180,9 +187,10 @@ fn dropped_penetrator_energy_budget_closes_and_it_comes_to_rest() {
     assert!(vend < 0.05 * vmax, "final speed {vend} of {vmax}");
     assert!(c[10].iter().any(|f| *f > 0.0), "never touched the soil");
     let s = summary(&dir);
-    let e = s["penetration"]["embedment_below_initial_surface"]
-        .as_f64()
-        .unwrap();
+    let e = s
+        .penetration
+        .expect("penetration")
+        .embedment_below_initial_surface;
     assert!(e > 0.0, "embedment {e}");
     let three = run(DROPPED, "dropped3", 3);
     assert_history_equal(&dir, &three);
@@ -206,11 +214,8 @@ fn soil_closes_over_a_pipe_only_in_soil_with_weight() {
     std::fs::write(&scene, weightless).unwrap();
     let light = run(scene.to_str().unwrap(), "pipe_weightless", 1);
     let cover = |dir: &Path| {
-        let p = &summary(dir)["penetration"];
-        (
-            p["soil_cover_behind_over_width"].as_f64().unwrap(),
-            p["final_depth"].as_f64().unwrap(),
-        )
+        let p = summary(dir).penetration.expect("penetration");
+        (p.soil_cover_behind_over_width, p.final_depth.unwrap())
     };
     let (c_heavy, d_heavy) = cover(&heavy);
     let (c_light, d_light) = cover(&light);
@@ -282,7 +287,14 @@ fn alpha_shape_never_bridges_a_penetrator() {
 #[test]
 fn velocity_table_drives_a_body_by_its_integral() {
     let dir = run("tests/scenes/table_footing.toml", "table", 1);
-    let c = columns(&dir, &["footing_dy", "footing_vy"]);
+    let c = columns(
+        &dir,
+        "footing",
+        &[
+            |r, b| r.bodies[b].displacement[1],
+            |r, b| r.bodies[b].velocity[1],
+        ],
+    );
     let expect_d = [0.0, -0.015, -0.04, -0.07];
     let expect_v = [-1.5, -2.5, -3.0, -3.0];
     for k in 0..4 {
@@ -311,13 +323,14 @@ fn free_body_out_of_contact_follows_newton() {
     let dir = run("tests/scenes/free_spin.toml", "spin", 1);
     let c = columns(
         &dir,
+        "box",
         &[
-            "box_vx",
-            "box_vy",
-            "box_omega",
-            "box_angle",
-            "box_cx",
-            "box_cy",
+            |r, b| r.bodies[b].velocity[0],
+            |r, b| r.bodies[b].velocity[1],
+            |r, b| r.bodies[b].omega,
+            |r, b| r.bodies[b].angle,
+            |r, b| r.bodies[b].centroid[0],
+            |r, b| r.bodies[b].centroid[1],
         ],
     );
     let (m, dt, g) = (100.0, 0.01, -9.81);

@@ -1,5 +1,5 @@
 //! Validation of the dynamic mode against rigid-body mechanics with contact
-//! and conservation (../shared/REFERENCES.md):
+//! and conservation (docs/references.md):
 //!
 //! - free fall of an unsupported Tresca block, `y(t) = y₀ − ½gt²`
 //!   (tests/scenes/dyn_free_fall.toml);
@@ -17,7 +17,11 @@
 //! steps of free fall a body has fallen exactly `g·Δt²·N(N+1)/2 = ½gt²(1 + 1/N)`.
 
 use pfem::config::Scene;
-use pfem::driver::{run, RunOptions, State};
+use pfem::driver::{run, RunOptions};
+use pfem::output::HistoryFile;
+use pfem::record::StepRecord;
+use pfem::report::Summary;
+use pfem::state::State;
 use std::path::{Path, PathBuf};
 
 const G: f64 = 9.81;
@@ -29,7 +33,7 @@ fn out_dir(name: &str) -> PathBuf {
 }
 
 /// Runs a scene into a fresh temp dir; returns the summary and the output dir.
-fn run_scene(scene: &Scene, name: &str) -> (serde_json::Value, PathBuf) {
+fn run_scene(scene: &Scene, name: &str) -> (Summary, PathBuf) {
     let out = out_dir(name);
     let opts = RunOptions {
         out: out.clone(),
@@ -37,31 +41,22 @@ fn run_scene(scene: &Scene, name: &str) -> (serde_json::Value, PathBuf) {
         progress: false,
         resume: false,
     };
-    let s =
-        run(scene, Path::new(name), &opts, &pfem::parallel::Serial).expect("dynamic run succeeds");
+    let s = run(scene, Path::new(name), &opts, &pfem::parallel::Serial)
+        .expect("dynamic run succeeds")
+        .expect("one process reports");
     (s, out)
 }
 
-/// history.csv as (header, rows of numbers).
-fn history(out: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
-    let text = std::fs::read_to_string(out.join("history.csv")).expect("history.csv");
-    let mut lines = text.lines();
-    let header: Vec<String> = lines
-        .next()
-        .expect("header")
-        .split(',')
-        .map(str::to_string)
-        .collect();
-    let rows = lines
-        .filter(|l| !l.trim().is_empty())
-        .map(|l| l.split(',').map(|x| x.parse::<f64>().unwrap()).collect())
-        .collect();
-    (header, rows)
+/// The step records of a run's history.csv.
+fn history(out: &Path) -> Vec<StepRecord> {
+    HistoryFile::read(&out.join("history.csv"))
+        .expect("history.csv")
+        .records
 }
 
-fn column(header: &[String], rows: &[Vec<f64>], name: &str) -> Vec<f64> {
-    let k = header.iter().position(|h| h == name).expect(name);
-    rows.iter().map(|r| r[k]).collect()
+/// One field of every step record.
+fn column(rows: &[StepRecord], f: impl Fn(&StepRecord) -> f64) -> Vec<f64> {
+    rows.iter().map(f).collect()
 }
 
 /// Centroid and bounding box of the particles of body 0 in the initial state.
@@ -82,12 +77,8 @@ fn initial_body(scene: &Scene) -> ([f64; 2], [f64; 2], [f64; 2]) {
     (c, lo, hi)
 }
 
-fn vec2(v: &serde_json::Value) -> [f64; 2] {
-    [v[0].as_f64().unwrap(), v[1].as_f64().unwrap()]
-}
-
 /// Free fall of an unsupported rigid-plastic block, `y(t) = y₀ − ½gt²`
-/// (REFERENCES.md, "Rigid-body mechanics with contact").
+/// (docs/references.md, "Rigid-body mechanics with contact").
 ///
 /// Tolerances: after N = 2000 steps of Δt = 0.25 ms (t = 0.5 s) the fall of
 /// the block's centroid, bottom and top is within 0.1 % of ½gt² (the scheme
@@ -101,9 +92,9 @@ fn free_fall_half_g_t_squared() {
     let t = dt * n;
     let (c0, lo0, hi0) = initial_body(&scene);
     let (s, _) = run_scene(&scene, "free-fall");
-    assert_eq!(s["retries"].as_u64(), Some(0));
-    let b = &s["bodies"][0];
-    let (c, lo, hi) = (vec2(&b["centroid"]), vec2(&b["min"]), vec2(&b["max"]));
+    assert_eq!(s.retries, 0);
+    let b = &s.bodies[0];
+    let (c, lo, hi) = (b.centroid, b.min, b.max);
 
     let exact = 0.5 * G * t * t;
     let discrete = G * dt * dt * n * (n + 1.0) / 2.0;
@@ -133,10 +124,7 @@ fn free_fall_half_g_t_squared() {
     );
     assert!(((w - w0) / w0).abs() < 1e-9, "width {w0} → {w}");
     assert!(((h - h0) / h0).abs() < 1e-9, "height {h0} → {h}");
-    let (a0, a1) = (
-        s["area_initial"].as_f64().unwrap(),
-        s["area_final"].as_f64().unwrap(),
-    );
+    let (a0, a1) = (s.area_initial.unwrap(), s.area_final);
     println!("area {a0} → {a1}");
     assert!(((a1 - a0) / a0).abs() < 1e-12, "area {a0} → {a1}");
 }
@@ -157,14 +145,14 @@ fn slide(base: &Scene, dt: f64, t_end: f64, tag: &str) -> Slide {
     scene.time.steps = (t_end / dt).round() as usize;
     let (c0, lo0, _) = initial_body(&scene);
     let (s, out) = run_scene(&scene, tag);
-    assert_eq!(s["retries"].as_u64(), Some(0), "step retries at Δt = {dt}");
-    let b = &s["bodies"][0];
+    assert_eq!(s.retries, 0, "step retries at Δt = {dt}");
+    let b = &s.bodies[0];
     let rho = scene.materials[0].density;
-    let (h, rows) = history(&out);
-    let time = column(&h, &rows, "time");
-    let steps = column(&h, &rows, "dt");
-    let area = column(&h, &rows, "area");
-    let ke = column(&h, &rows, "kinetic_energy");
+    let rows = history(&out);
+    let time = column(&rows, |r| r.time);
+    let steps = column(&rows, |r| r.dt);
+    let area = column(&rows, |r| r.area);
+    let ke = column(&rows, |r| r.kinetic_energy);
     let speed = (0..rows.len())
         .map(|i| {
             (
@@ -175,8 +163,8 @@ fn slide(base: &Scene, dt: f64, t_end: f64, tag: &str) -> Slide {
         .collect();
     let _ = std::fs::remove_dir_all(&out);
     Slide {
-        distance: vec2(&b["centroid"])[0] - c0[0],
-        rise: vec2(&b["min"])[1] - lo0[1],
+        distance: b.centroid[0] - c0[0],
+        rise: b.min[1] - lo0[1],
         speed,
     }
 }
@@ -192,7 +180,7 @@ fn slope(pts: &[(f64, f64)]) -> f64 {
 }
 
 /// A block sliding on a horizontal floor with Coulomb friction μ decelerates
-/// at μg and stops after v₀²/(2μg) (REFERENCES.md, "Rigid-body mechanics
+/// at μg and stops after v₀²/(2μg) (docs/references.md, "Rigid-body mechanics
 /// with contact"); μ = 0.3, v₀ = 1.5 m/s: 2.943 m/s², 0.3823 m.
 ///
 /// Tolerances: at the finest Δt (1.25 ms) deceleration and stopping distance
@@ -296,24 +284,21 @@ fn run_to_rest_ends_the_sliding_block_within_a_step_of_v0_over_mu_g() {
     let t_stop = base.bodies[0].velocity[0] / (mu * G);
     let dt = base.time.dt;
     let (full, _) = run_scene(&base, "rest-full");
-    assert_eq!(full["stopped_at_rest"], false);
+    assert!(!full.stopped_at_rest);
     base.time.stop_at_rest = Some(1e-4);
     let (rest, out) = run_scene(&base, "rest-stop");
     let _ = std::fs::remove_dir_all(&out);
-    let steps = rest["steps"].as_u64().unwrap() as usize;
+    let steps = rest.steps;
     // summary "time" is the time at the end of the last step.
-    let t_end = rest["time"].as_f64().unwrap();
+    let t_end = rest.time;
     println!("stopped at rest after {steps} steps, t = {t_end:.4} s (v0/(μg) = {t_stop:.4} s)");
-    assert_eq!(rest["stopped_at_rest"], true);
+    assert!(rest.stopped_at_rest);
     assert!(steps < base.time.steps);
     assert!(
         t_end > t_stop && t_end < t_stop + 2.0 * dt,
         "run ended at {t_end} s, the block stops at {t_stop} s (Δt = {dt})"
     );
-    let (c_full, c_rest) = (
-        vec2(&full["bodies"][0]["centroid"]),
-        vec2(&rest["bodies"][0]["centroid"]),
-    );
+    let (c_full, c_rest) = (full.bodies[0].centroid, rest.bodies[0].centroid);
     let settle = mu * mu * G * dt * dt;
     assert!(
         (c_full[0] - c_rest[0]).abs() < 1e-9 && (c_full[1] - c_rest[1]).abs() < settle,
@@ -331,9 +316,9 @@ fn collapse_areas_with(t_end: f64, tag: &str, change: impl Fn(&mut Scene)) -> Ve
     scene.time.steps = (t_end / scene.time.dt).round() as usize;
     change(&mut scene);
     let (_, out) = run_scene(&scene, tag);
-    let (h, rows) = history(&out);
+    let rows = history(&out);
     let _ = std::fs::remove_dir_all(&out);
-    column(&h, &rows, "area")
+    column(&rows, |r| r.area)
 }
 
 fn area_extremes(areas: &[f64]) -> (f64, f64) {
@@ -353,7 +338,7 @@ fn area_extremes(areas: &[f64]) -> (f64, f64) {
 }
 
 /// Tresca material is incompressible, so the total mesh area of a collapsing
-/// Tresca block is conserved (REFERENCES.md, "Conservation"): 1 m × 1 m,
+/// Tresca block is conserved (docs/references.md, "Conservation"): 1 m × 1 m,
 /// c = 2 kPa, ρ = 2000, rough floor, h = 0.1 m, Δt = 5 ms.
 ///
 /// Tolerance: area within 1 % of the initial one over the early collapse,
@@ -407,10 +392,10 @@ fn tresca_collapse_area_is_constant_while_connectivity_is() {
     let mut scene = Scene::load(Path::new("tests/scenes/dyn_tresca_collapse.toml")).unwrap();
     scene.time.steps = 50;
     let (_, out) = run_scene(&scene, "collapse-flux");
-    let (h, rows) = history(&out);
+    let rows = history(&out);
     let _ = std::fs::remove_dir_all(&out);
-    let areas = column(&h, &rows, "area");
-    let elements = column(&h, &rows, "elements");
+    let areas = column(&rows, |r| r.area);
+    let elements = column(&rows, |r| r.elements as f64);
     let same: Vec<f64> = areas
         .iter()
         .zip(&elements)
@@ -442,14 +427,14 @@ fn column_pressure_iteration_converges_without_tension() {
     scene.output.vtk = false;
     scene.output.checkpoint_every = 20;
     let (summary, out) = run_scene(&scene, "column_psi0");
-    assert_eq!(summary["pressure_unconverged_steps"], 0);
-    let (h, rows) = history(&out);
-    let change = column(&h, &rows, "pressure_change");
-    let solves = column(&h, &rows, "pressure_iterations");
+    assert_eq!(summary.pressure_unconverged_steps, 0);
+    let rows = history(&out);
+    let change = column(&rows, |r| r.pressure_change);
+    let solves = column(&rows, |r| r.pressure_iterations.into());
     assert_eq!(change.len(), 40);
     for (step, (c, n)) in change.iter().zip(&solves).enumerate() {
         assert!(
-            *c <= pfem::driver::PRESSURE_TOLERANCE,
+            *c <= pfem::step::PRESSURE_TOLERANCE,
             "step {}: the lagged pressure still moved by {c:.3} after {n} solves",
             step + 1
         );
@@ -460,14 +445,9 @@ fn column_pressure_iteration_converges_without_tension() {
         solves.iter().fold(0.0f64, |m, &n| m.max(n))
     );
     let text = std::fs::read_to_string(out.join("checkpoint.json")).expect("checkpoint at step 20");
-    let ck: serde_json::Value = serde_json::from_str(&text).unwrap();
-    assert_eq!(ck["state"]["step"], 20);
-    let p: Vec<f64> = ck["state"]["pressure"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|v| v.as_f64().unwrap())
-        .collect();
+    let ck: pfem::driver::Checkpoint = serde_json::from_str(&text).unwrap();
+    assert_eq!(ck.state.step, 20);
+    let p = &ck.state.pressure;
     let (lo, hi) = p
         .iter()
         .fold((f64::MAX, f64::MIN), |(a, b), &v| (a.min(v), b.max(v)));
@@ -492,7 +472,10 @@ fn dilatant_column_fails_on_rankines_plane() {
     scene.output.checkpoint_every = 0;
     let phi = scene.materials[0].friction_angle;
     assert_eq!(scene.materials[0].dilation_angle, Some(phi));
-    let angle = |s: &serde_json::Value| s["granular_column"]["failure_angle_deg"].as_f64().unwrap();
+    let angle = |s: &Summary| {
+        let column = s.granular_column.as_ref().expect("granular_column");
+        column.failure_angle_deg.expect("a failure plane")
+    };
     let (s, _) = run_scene(&scene, "column_dilatant_onset");
     let rankine = 45.0 + 0.5 * phi;
     let dilatant = angle(&s);
@@ -512,7 +495,7 @@ fn dilatant_column_fails_on_rankines_plane() {
 }
 
 /// A cohesionless heap stands iff its faces are below the repose angle
-/// (REFERENCES.md: φ ≈ 19.8° for the aluminium bars), the premise of the
+/// (docs/references.md: φ ≈ 19.8° for the aluminium bars), the premise of the
 /// static bounds on the column's deposit (report::static_deposit_bounds).
 /// configs/heap_repose.toml (h = 0.02, Δt = 0.004, 20 steps, t = 0.08 s)
 /// with its faces at β:
@@ -535,9 +518,9 @@ fn heap_stands_below_the_repose_angle_and_slides_above() {
         };
         s.output.vtk = false;
         let (sum, out) = run_scene(&s, &format!("heap{beta}"));
-        let (header, rows) = history(&out);
-        let ke = column(&header, &rows, "kinetic_energy");
-        let mgh = sum["area_initial"].as_f64().unwrap() * s.materials[0].density * G * h;
+        let rows = history(&out);
+        let ke = column(&rows, |r| r.kinetic_energy);
+        let mgh = sum.area_initial.unwrap() * s.materials[0].density * G * h;
         let _ = std::fs::remove_dir_all(&out);
         (ke[ke.len() / 2 - 1] / mgh, ke[ke.len() - 1] / mgh)
     };
@@ -571,27 +554,29 @@ fn column_at_rest_keeps_its_top_and_lies_within_the_static_bounds() {
     scene.output.checkpoint_every = 0;
     let (s, out) = run_scene(&scene, "column_at_rest");
     let _ = std::fs::remove_dir_all(&out);
-    let g = &s["granular_column"];
-    let f = |k: &str| g[k].as_f64().unwrap_or_else(|| panic!("{k}: {}", g[k]));
+    let g = s.granular_column.as_ref().expect("granular_column");
     let phi = scene.materials[0].friction_angle;
-    let (runout, bound) = (f("normalised_runout"), f("static_bound_normalised_runout"));
-    let (height, slope) = (f("final_height_over_initial"), f("deposit_slope_deg"));
-    let area = s["area_final"].as_f64().unwrap() / s["area_initial"].as_f64().unwrap() - 1.0;
+    let (runout, bound) = (
+        g.normalised_runout,
+        g.static_bound_normalised_runout.expect("a static bound"),
+    );
+    let height = g.final_height_over_initial;
+    let slope = g.deposit_slope_deg.expect("a deposit slope");
+    let area = s.area_final / s.area_initial.unwrap() - 1.0;
     println!(
         "steps {}, H∞/H0 {height:.4}, slope {slope:.2}°, runout {runout:.3} (bound {bound:.3}, Lube {:.3}), area {:+.3} %",
-        s["steps"],
-        f("lube_normalised_runout"),
+        s.steps, g.lube_normalised_runout,
         100.0 * area
     );
-    assert_eq!(s["stopped_at_rest"], true);
+    assert!(s.stopped_at_rest);
     assert!((height - 1.0).abs() <= 0.03, "H∞/H0 = {height}");
     assert!(slope > 0.0 && slope <= phi, "deposit slope {slope}°");
-    let a = f("aspect_ratio");
+    let a = g.aspect_ratio;
     assert!((bound - a / (2.0 * phi.to_radians().tan())).abs() < 1e-12);
     assert!(
         runout >= bound,
         "runout {runout} below the static bound {bound}"
     );
-    assert!(bound > 1.15 * f("lube_normalised_runout"));
+    assert!(bound > 1.15 * g.lube_normalised_runout);
     assert!(area.abs() <= 0.01, "area change {area}");
 }

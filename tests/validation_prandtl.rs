@@ -1,5 +1,5 @@
 //! Validation: Prandtl (1920) and Prandtl–Reissner bearing capacity of a
-//! smooth strip footing on weightless soil (../shared/REFERENCES.md).
+//! smooth strip footing on weightless soil (docs/references.md).
 //!
 //! - Tresca: `N_c = 2 + π = 5.1416`, tolerance 1.0 % (configs/footing_tresca.toml);
 //! - Mohr–Coulomb φ = 30°: `N_c = (N_q − 1) cot φ = 30.14`, tolerance 2 %
@@ -10,6 +10,7 @@ mod common;
 
 use pfem::config::Scene;
 use pfem::driver::{run, RunOptions};
+use pfem::report::Summary;
 use std::path::{Path, PathBuf};
 
 fn out_dir(name: &str) -> PathBuf {
@@ -18,7 +19,7 @@ fn out_dir(name: &str) -> PathBuf {
     d
 }
 
-fn nc(scene: &Scene, name: &str) -> (f64, serde_json::Value, PathBuf) {
+fn nc(scene: &Scene, name: &str) -> (f64, Summary, PathBuf) {
     let out = out_dir(name);
     let opts = RunOptions {
         out: out.clone(),
@@ -26,11 +27,11 @@ fn nc(scene: &Scene, name: &str) -> (f64, serde_json::Value, PathBuf) {
         progress: false,
         resume: false,
     };
-    let s =
-        run(scene, Path::new(name), &opts, &pfem::parallel::Serial).expect("footing run succeeds");
+    let s = run(scene, Path::new(name), &opts, &pfem::parallel::Serial)
+        .expect("footing run succeeds")
+        .expect("one process reports");
     (
-        s["bearing_capacity_factor"]
-            .as_f64()
+        s.bearing_capacity_factor
             .expect("bearing_capacity_factor in summary"),
         s,
         out,
@@ -46,7 +47,7 @@ fn nc_mc(phi_deg: f64) -> f64 {
 
 #[test]
 fn reference_factors_match_the_table() {
-    // REFERENCES.md table: φ = 30° → N_c = 30.140.
+    // docs/references.md table: φ = 30° → N_c = 30.140.
     assert!((nc_mc(30.0) - 30.140).abs() < 5e-4);
     assert!((nc_mc(20.0) - 14.835).abs() < 5e-4);
 }
@@ -70,8 +71,8 @@ fn prandtl_tresca_within_one_percent_and_vtk_reads_back() {
     let ok = std::process::Command::new("python3")
         .arg("scripts/read_vtk.py")
         .arg(&vtu)
-        .args(["--points", &summary["particles"].to_string()])
-        .args(["--cells", &summary["elements"].to_string()])
+        .args(["--points", &summary.particles.to_string()])
+        .args(["--cells", &summary.elements.to_string()])
         .args(["--field", "velocity"])
         .status()
         .expect("python3 runs");
@@ -130,12 +131,8 @@ fn pressure_iteration_with_psi_equal_phi_is_associated() {
     );
     // The strength does not depend on the pressure: the second solve
     // confirms the first.
-    let (header, rows) = common::read_history(&out.join("history.csv"));
-    let k = header
-        .iter()
-        .position(|c| c == "pressure_iterations")
-        .unwrap();
-    assert_eq!(rows[0][k], "2");
+    let history = pfem::output::HistoryFile::read(&out.join("history.csv")).unwrap();
+    assert_eq!(history.records[0].pressure_iterations, 2);
 }
 
 /// The strain rate read back at every stress point obeys the flow rule the
@@ -149,10 +146,11 @@ fn stress_point_strain_rates_obey_the_flow_rule() {
         ("configs/footing_mc30.toml", 30.0),
     ] {
         let scene = Scene::load(Path::new(file)).unwrap();
-        let state = pfem::driver::State::new(&scene);
-        let solved = pfem::driver::solve_step(&scene, &state, 1, &pfem::parallel::Serial).unwrap();
-        let rates = &solved.res.strain_rate;
-        assert_eq!(rates.len(), 3 * solved.prep.elements.len());
+        let state = pfem::state::State::new(&scene);
+        let ctx = pfem::step::Context::new(&scene, 1, &pfem::parallel::Serial);
+        let solved = pfem::step::solve_step(&ctx, &state).unwrap();
+        let rates = &solved.fields.strain_rate;
+        assert_eq!(rates.len(), 3 * solved.mesh.elements.len());
         let shear = |r: &[f64; 3]| (r[0] - r[1]).hypot(2.0 * r[2]);
         let scale = rates.iter().map(shear).fold(0.0, f64::max);
         assert!(scale > 0.0);

@@ -32,7 +32,7 @@ pub struct MaterialForm {
 ///
 /// `tan φ* = sinφ·cosψ / (1 − sinφ·sinψ)`,  `c* = c·tanφ*/tanφ`
 ///
-/// (Davis 1968; DESIGN.md §3). The material is then solved as associated
+/// (Davis 1968; docs/design.md §3.5). The material is then solved as associated
 /// with (c*, φ*). Returns `(c*, φ*)` with φ in radians; unchanged for
 /// ψ = φ or φ = 0.
 pub fn davis(cohesion: f64, phi: f64, psi: f64) -> (f64, f64) {

@@ -179,6 +179,7 @@ fn footing(cli: &Cli) -> Result<(), pfem::Error> {
         let cloud = if c.graded { "graded" } else { "uniform" };
         match result {
             Ok(sum) => {
+                let sum = summary_json(sum);
                 let nc = num(&sum["bearing_capacity_factor"]);
                 let err = (nc - exact) / exact;
                 let _ = writeln!(
@@ -244,7 +245,8 @@ fn footing(cli: &Cli) -> Result<(), pfem::Error> {
 
 fn solvers(cli: &Cli) -> Result<(), pfem::Error> {
     use pfem::config::LinearSolver;
-    use pfem::driver::{prepare, State};
+    use pfem::state::State;
+    use pfem::step::{prepare, Context};
     let base = Scene::load(&cli.scene)?;
     let sizes: &[f64] = if cli.full {
         &[0.2, 0.1, 0.07, 0.05]
@@ -273,14 +275,8 @@ fn solvers(cli: &Cli) -> Result<(), pfem::Error> {
         s.bodies[0].spacing = h;
         s.bodies[0].refine.clear();
         let state = State::new(&s);
-        let prep = prepare(
-            &s,
-            &state,
-            1,
-            s.time.dt,
-            &state.pressure,
-            &pfem::parallel::Serial,
-        );
+        let ctx = Context::new(&s, 1, &pfem::parallel::Serial);
+        let (mesh, prep) = prepare(&ctx, &state, s.time.dt, &state.pressure);
         for (k, ls) in [LinearSolver::Qdldl, LinearSolver::Faer]
             .into_iter()
             .enumerate()
@@ -295,7 +291,7 @@ fn solvers(cli: &Cli) -> Result<(), pfem::Error> {
             let _ = writeln!(
                 table,
                 "| {h} | {} | {} | {} | {:?} | {} | {:.2} | {:.4} |",
-                prep.elements.len(),
+                mesh.elements.len(),
                 prep.program.n(),
                 prep.program.m(),
                 ls,
@@ -356,14 +352,16 @@ fn column(cli: &Cli) -> Result<(), pfem::Error> {
             let area = area_change(&sum);
             // Solves of the pressure iteration, and steps that ended on its cap.
             let hist = last_history(cli)?;
-            let col = |name: &str| {
-                hist.column(name)
-                    .map(|k| hist.rows.iter().map(move |r| r[k]))
-            };
-            let solves: f64 = col("pressure_iterations").map_or(f64::NAN, |c| c.sum());
-            let unconverged = col("pressure_change").map_or(0, |c| {
-                c.filter(|&x| x > pfem::driver::PRESSURE_TOLERANCE).count()
-            });
+            let solves: f64 = hist
+                .records
+                .iter()
+                .map(|r| f64::from(r.pressure_iterations))
+                .sum();
+            let unconverged = hist
+                .records
+                .iter()
+                .filter(|r| r.pressure_change > pfem::step::PRESSURE_TOLERANCE)
+                .count();
             let _ = writeln!(
                 table,
                 "| {h} | {dt} | {} | {} | {:.3} | {} | {r:.3} | {lube:.3} | {:+.1} | {:.3} | {:.3} | {:.1} | {:.1} | {:+.2} | {solves} | {unconverged} | {wall:.1} |",
@@ -686,10 +684,7 @@ fn repose(cli: &Cli) -> Result<(), pfem::Error> {
             s.time.steps = (t_end / dt).round() as usize;
             let (sum, wall) = run_timed(cli, &s, &path)?;
             let hist = last_history(cli)?;
-            let k = hist
-                .column("kinetic_energy")
-                .expect("history.csv has kinetic_energy");
-            let ke: Vec<f64> = hist.rows.iter().map(|r| r[k]).collect();
+            let ke: Vec<f64> = hist.records.iter().map(|r| r.kinetic_energy).collect();
             let mgh = num(&sum["area_initial"]) * m.density * g * top;
             let (mid, end) = (ke[ke.len() / 2 - 1] / mgh, ke[ke.len() - 1] / mgh);
             let stands = end < STANDS;
@@ -748,12 +743,14 @@ fn repose(cli: &Cli) -> Result<(), pfem::Error> {
 const STANDS: f64 = 1e-12;
 
 /// The history.csv of the last run in [`runs_dir`].
-fn last_history(cli: &Cli) -> Result<pfem::output::HistoryTable, pfem::Error> {
+fn last_history(cli: &Cli) -> Result<pfem::output::HistoryFile, pfem::Error> {
     let path = runs_dir(cli).join("history.csv");
-    pfem::output::HistoryTable::read(&path).ok_or_else(|| pfem::Error::Io {
-        path: path.clone(),
-        source: std::io::Error::other("unreadable history.csv"),
-    })
+    Ok(pfem::output::HistoryFile::read(&path)?)
+}
+
+/// A summary as JSON (rank 0's; `Null` elsewhere).
+fn summary_json(sum: Option<pfem::report::Summary>) -> serde_json::Value {
+    sum.map_or(serde_json::Value::Null, |s| pfem::driver::summary_value(&s))
 }
 
 /// Kinetic-energy fraction of its peak below which `aspect` calls a column
@@ -789,7 +786,7 @@ fn run_timed(
         resume: false,
     };
     let t = std::time::Instant::now();
-    let sum = run(scene, path, &opts, &pfem::parallel::Serial)?;
+    let sum = summary_json(run(scene, path, &opts, &pfem::parallel::Serial)?);
     Ok((sum, t.elapsed().as_secs_f64()))
 }
 

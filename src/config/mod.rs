@@ -5,8 +5,7 @@
 //! and validates; errors carry the file, the key, the offending line and a fix.
 
 mod error;
-mod scene;
 mod validate;
 
+pub use crate::scene::*;
 pub use error::*;
-pub use scene::*;

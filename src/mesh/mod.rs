@@ -62,6 +62,19 @@ pub struct Element {
     pub body: u32,
 }
 
+impl Element {
+    /// Area of the element's (straight-sided) triangle.
+    pub fn area(&self) -> f64 {
+        let v = &self.vertices;
+        triangle_area([v[0], v[1]], [v[2], v[3]], [v[4], v[5]])
+    }
+}
+
+/// Signed area of triangle `abc` (positive counter-clockwise).
+pub fn triangle_area(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
+    0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]))
+}
+
 /// Builds the elements of a list of triangles (id triples, counter-clockwise).
 pub fn elements(
     triangles: &[[u64; 3]],

@@ -1,100 +1,147 @@
-//! `history.csv`: one row of numbers per step.
+//! `history.csv`: one typed [`StepRecord`] per step, written and read with
+//! the `csv` crate; `timings.csv`: the wall-clock seconds of each step,
+//! kept apart so that history.csv is the same bytes for the same scene.
+//!
+//! Real values are written with Rust's `{}` for `f64` (the shortest text
+//! that parses back to the same bits; `NaN`, `inf`, `-inf` for non-finite
+//! values), so the file is deterministic and round-trips exactly.
 
 use super::OutputError;
+use crate::energy::HISTORY_ENERGY_COLUMNS;
+use crate::record::{StepRecord, TimingRecord, HISTORY_BODY_COLUMNS, HISTORY_STEP_COLUMNS};
+use serde::ser::{SerializeSeq, Serializer};
+use serde::Serialize;
 use std::fs::File;
-use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-/// A CSV log with a fixed header, flushed after every row.
-///
-/// Values are formatted with Rust's `{}` for `f64` (shortest text that
-/// parses back to the same bits; `NaN`, `inf`, `-inf` for non-finite
-/// values), so the file is deterministic and round-trips exactly.
-#[derive(Debug)]
-pub struct History {
-    path: PathBuf,
-    columns: usize,
-    rows: usize,
-    out: BufWriter<File>,
+/// A cell of a CSV row: integers as integers, reals through `{}`.
+enum Cell {
+    Int(u64),
+    Real(f64),
 }
 
-impl History {
-    /// Creates (truncating) `path` and writes the header line.
-    ///
-    /// # Errors
-    /// [`OutputError::InvalidData`] if `columns` is empty or a name is empty
-    /// or contains a comma, quote or line break; [`OutputError::Io`] on I/O
-    /// failure.
-    pub fn create(path: &Path, columns: &[&str]) -> Result<Self, OutputError> {
-        if columns.is_empty() {
+impl Serialize for Cell {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match *self {
+            Cell::Int(i) => s.serialize_u64(i),
+            Cell::Real(x) => s.collect_str(&x),
+        }
+    }
+}
+
+/// A row as a flat sequence of cells.
+struct Row(Vec<Cell>);
+
+impl Serialize for Row {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut seq = s.serialize_seq(Some(self.0.len()))?;
+        for c in &self.0 {
+            seq.serialize_element(c)?;
+        }
+        seq.end()
+    }
+}
+
+/// A record as a CSV row.
+trait StepRecordRow {
+    fn row(&self) -> Row;
+}
+
+impl StepRecordRow for StepRecord {
+    fn row(&self) -> Row {
+        use Cell::{Int, Real};
+        let mut cells = vec![
+            Int(self.step as u64),
+            Real(self.time),
+            Real(self.dt),
+            Int(self.retries.into()),
+            Int(self.particles as u64),
+            Int(self.elements as u64),
+            Real(self.area),
+            Real(self.kinetic_energy),
+            Int(self.ipm_iterations.into()),
+            Int(self.pressure_iterations.into()),
+            Real(self.pressure_change),
+        ];
+        for b in &self.bodies {
+            cells.extend(b.values().map(Real));
+        }
+        cells.extend(self.energy.values().map(Real));
+        Row(cells)
+    }
+}
+
+/// An append-only CSV log with a fixed header, flushed after every row.
+#[derive(Debug)]
+pub struct CsvLog {
+    path: PathBuf,
+    rows: usize,
+    out: csv::Writer<File>,
+}
+
+fn csv_error(path: &Path, e: csv::Error) -> OutputError {
+    match e.into_kind() {
+        csv::ErrorKind::Io(io) => OutputError::io(path, io),
+        other => OutputError::invalid(path, format!("{other:?}")),
+    }
+}
+
+fn check_header(path: &Path, header: &[String]) -> Result<(), OutputError> {
+    if header.is_empty() {
+        return Err(OutputError::invalid(
+            path,
+            "a CSV log needs at least one column",
+        ));
+    }
+    for (k, c) in header.iter().enumerate() {
+        if c.is_empty() || c.contains([',', '"', '\n', '\r']) {
             return Err(OutputError::invalid(
                 path,
-                "a history needs at least one column",
+                format!("column {k} name {c:?} is empty or contains , \" or a line break"),
             ));
         }
-        for (k, c) in columns.iter().enumerate() {
-            if c.is_empty() || c.contains([',', '"', '\n', '\r']) {
-                return Err(OutputError::invalid(
-                    path,
-                    format!("column {k} name {c:?} is empty or contains , \" or a line break"),
-                ));
-            }
-        }
-        let file = File::create(path).map_err(|e| OutputError::io(path, e))?;
-        let mut history = History {
-            path: path.to_path_buf(),
-            columns: columns.len(),
-            rows: 0,
-            out: BufWriter::new(file),
-        };
-        let header = columns.join(",");
-        history.write_line(&header)?;
-        Ok(history)
     }
+    Ok(())
+}
 
-    /// Appends one row and flushes it to the file.
+impl CsvLog {
+    /// Creates (truncating) `path` and writes `header`.
     ///
     /// # Errors
-    /// [`OutputError::ColumnCount`] if `values.len()` differs from the
-    /// number of columns (nothing is written); [`OutputError::Io`] on I/O
-    /// failure.
-    pub fn row(&mut self, values: &[f64]) -> Result<(), OutputError> {
-        if values.len() != self.columns {
-            return Err(OutputError::ColumnCount {
-                path: self.path.clone(),
-                expected: self.columns,
-                found: values.len(),
-            });
-        }
-        let mut line = String::with_capacity(values.len() * 12);
-        for (k, v) in values.iter().enumerate() {
-            if k > 0 {
-                line.push(',');
-            }
-            line.push_str(&v.to_string());
-        }
-        self.write_line(&line)?;
-        self.rows += 1;
-        Ok(())
+    /// [`OutputError::InvalidData`] if the header is empty or a name is
+    /// empty or contains a comma, quote or line break; [`OutputError::Io`]
+    /// on I/O failure.
+    pub fn create(path: &Path, header: &[String]) -> Result<Self, OutputError> {
+        check_header(path, header)?;
+        let file = File::create(path).map_err(|e| OutputError::io(path, e))?;
+        let mut log = CsvLog {
+            path: path.to_path_buf(),
+            rows: 0,
+            out: csv::WriterBuilder::new()
+                .has_headers(false)
+                .from_writer(file),
+        };
+        log.out
+            .write_record(header)
+            .map_err(|e| csv_error(path, e))?;
+        log.out.flush().map_err(|e| OutputError::io(path, e))?;
+        Ok(log)
     }
 
-    /// Re-opens a history for a resumed run: checks that its header is
-    /// `columns`, keeps the first `keep_rows` rows (dropping any written after
+    /// Re-opens a log for a resumed run: checks that its header is
+    /// `header`, keeps the first `keep_rows` rows (dropping any written after
     /// the checkpoint) and appends from there.
     ///
     /// # Errors
     /// If the file cannot be read, its header differs, or it has fewer rows.
-    pub fn resume(path: &Path, columns: &[&str], keep_rows: usize) -> Result<Self, OutputError> {
-        let text = std::fs::read_to_string(path).map_err(|e| OutputError::io(path, e))?;
-        let mut lines = text.lines();
-        let header = columns.join(",");
-        if lines.next() != Some(header.as_str()) {
+    pub fn resume(path: &Path, header: &[String], keep_rows: usize) -> Result<Self, OutputError> {
+        let (found, rows) = read_records(path)?;
+        if found != header {
             return Err(OutputError::invalid(
                 path,
                 "its header does not match this scene",
             ));
         }
-        let rows: Vec<&str> = lines.take(keep_rows).collect();
         if rows.len() < keep_rows {
             return Err(OutputError::invalid(
                 path,
@@ -104,23 +151,37 @@ impl History {
                 ),
             ));
         }
-        let mut kept = header;
-        kept.push('\n');
-        for r in &rows {
-            kept.push_str(r);
-            kept.push('\n');
+        let mut kept = csv::WriterBuilder::new()
+            .has_headers(false)
+            .from_writer(Vec::new());
+        for r in
+            std::iter::once(&csv::StringRecord::from(header.to_vec())).chain(&rows[..keep_rows])
+        {
+            kept.write_record(r).map_err(|e| csv_error(path, e))?;
         }
-        super::write_bytes_atomic(path, kept.as_bytes())?;
+        let bytes = kept
+            .into_inner()
+            .map_err(|e| OutputError::invalid(path, e.to_string()))?;
+        super::write_bytes_atomic(path, &bytes)?;
         let file = std::fs::OpenOptions::new()
             .append(true)
             .open(path)
             .map_err(|e| OutputError::io(path, e))?;
-        Ok(History {
+        Ok(CsvLog {
             path: path.to_path_buf(),
-            columns: columns.len(),
             rows: keep_rows,
-            out: BufWriter::new(file),
+            out: csv::WriterBuilder::new()
+                .has_headers(false)
+                .from_writer(file),
         })
+    }
+
+    fn append(&mut self, row: impl Serialize) -> Result<(), OutputError> {
+        let path = &self.path;
+        self.out.serialize(row).map_err(|e| csv_error(path, e))?;
+        self.out.flush().map_err(|e| OutputError::io(path, e))?;
+        self.rows += 1;
+        Ok(())
     }
 
     /// The file written.
@@ -128,54 +189,175 @@ impl History {
         &self.path
     }
 
-    /// Number of columns in the header.
-    pub fn columns(&self) -> usize {
-        self.columns
-    }
-
     /// Number of data rows written so far.
     pub fn rows(&self) -> usize {
         self.rows
     }
+}
 
-    fn write_line(&mut self, line: &str) -> Result<(), OutputError> {
-        let path = &self.path;
-        self.out
-            .write_all(line.as_bytes())
-            .and_then(|()| self.out.write_all(b"\n"))
-            .and_then(|()| self.out.flush())
-            .map_err(|e| OutputError::io(path, e))
+/// The header and raw rows of a CSV file.
+fn read_records(path: &Path) -> Result<(Vec<String>, Vec<csv::StringRecord>), OutputError> {
+    let mut r = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .from_path(path)
+        .map_err(|e| csv_error(path, e))?;
+    let header = r
+        .headers()
+        .map_err(|e| csv_error(path, e))?
+        .iter()
+        .map(String::from)
+        .collect();
+    let rows = r
+        .records()
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| csv_error(path, e))?;
+    Ok((header, rows))
+}
+
+/// history.csv of a run: its rigid bodies' names and its rows.
+#[derive(Debug)]
+pub struct History {
+    log: CsvLog,
+    bodies: usize,
+}
+
+impl History {
+    /// Creates `path` for a run with rigid bodies `names`.
+    ///
+    /// # Errors
+    /// As [`CsvLog::create`].
+    pub fn create(path: &Path, names: &[String]) -> Result<Self, OutputError> {
+        Ok(History {
+            log: CsvLog::create(path, &StepRecord::header(names))?,
+            bodies: names.len(),
+        })
+    }
+
+    /// Re-opens `path` keeping its first `keep_rows` rows.
+    ///
+    /// # Errors
+    /// As [`CsvLog::resume`].
+    pub fn resume(path: &Path, names: &[String], keep_rows: usize) -> Result<Self, OutputError> {
+        Ok(History {
+            log: CsvLog::resume(path, &StepRecord::header(names), keep_rows)?,
+            bodies: names.len(),
+        })
+    }
+
+    /// Appends one step and flushes it.
+    ///
+    /// # Errors
+    /// [`OutputError::ColumnCount`] if the record has another number of
+    /// bodies than the header (nothing is written); [`OutputError::Io`].
+    pub fn push(&mut self, record: &StepRecord) -> Result<(), OutputError> {
+        if record.bodies.len() != self.bodies {
+            let n = |b: usize| StepRecord::header(&vec![String::new(); b]).len();
+            return Err(OutputError::ColumnCount {
+                path: self.log.path.clone(),
+                expected: n(self.bodies),
+                found: n(record.bodies.len()),
+            });
+        }
+        self.log.append(record.row())
+    }
+
+    /// Number of rows written so far.
+    pub fn rows(&self) -> usize {
+        self.log.rows()
     }
 }
 
-/// A history.csv read back: its header and its rows as numbers (a field
-/// that does not parse is NaN).
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct HistoryTable {
-    /// Column names.
-    pub header: Vec<String>,
-    /// Rows, one value per column.
-    pub rows: Vec<Vec<f64>>,
+/// timings.csv of a run.
+#[derive(Debug)]
+pub struct TimingLog(CsvLog);
+
+impl TimingLog {
+    /// Creates `path`.
+    ///
+    /// # Errors
+    /// As [`CsvLog::create`].
+    pub fn create(path: &Path) -> Result<Self, OutputError> {
+        CsvLog::create(path, &TimingRecord::header()).map(TimingLog)
+    }
+
+    /// Re-opens `path` keeping its first `keep_rows` rows.
+    ///
+    /// # Errors
+    /// As [`CsvLog::resume`].
+    pub fn resume(path: &Path, keep_rows: usize) -> Result<Self, OutputError> {
+        CsvLog::resume(path, &TimingRecord::header(), keep_rows).map(TimingLog)
+    }
+
+    /// Appends one step's seconds.
+    ///
+    /// # Errors
+    /// [`OutputError::Io`].
+    pub fn push(&mut self, record: &TimingRecord) -> Result<(), OutputError> {
+        self.0.append(record)
+    }
 }
 
-impl HistoryTable {
-    /// Reads `path`; `None` if it cannot be read or has no header.
-    pub fn read(path: &Path) -> Option<Self> {
-        let text = std::fs::read_to_string(path).ok()?;
-        let mut lines = text.lines();
-        let header = lines.next()?.split(',').map(str::to_string).collect();
-        let rows = lines
-            .map(|l| {
-                l.split(',')
-                    .map(|x| x.parse().unwrap_or(f64::NAN))
-                    .collect()
+/// A history.csv read back.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct HistoryFile {
+    /// Rigid-body names, in scene order.
+    pub bodies: Vec<String>,
+    /// One record per step.
+    pub records: Vec<StepRecord>,
+}
+
+impl HistoryFile {
+    /// Reads `path`.
+    ///
+    /// # Errors
+    /// [`OutputError::Io`] if it cannot be read; [`OutputError::InvalidData`]
+    /// if its header is not a history's or a field is not a number.
+    pub fn read(path: &Path) -> Result<Self, OutputError> {
+        let (header, rows) = read_records(path)?;
+        let (fixed, nb, ne) = (
+            HISTORY_STEP_COLUMNS.len(),
+            HISTORY_BODY_COLUMNS.len(),
+            HISTORY_ENERGY_COLUMNS.len(),
+        );
+        let between = header.len().checked_sub(fixed + ne).filter(|n| n % nb == 0);
+        let Some(between) = between else {
+            return Err(OutputError::invalid(path, "its header is not a history's"));
+        };
+        let bodies: Vec<String> = (0..between / nb)
+            .map(|b| {
+                let h = &header[fixed + b * nb];
+                h.strip_suffix("_x").unwrap_or(h).to_string()
             })
             .collect();
-        Some(HistoryTable { header, rows })
+        if StepRecord::header(&bodies) != header {
+            return Err(OutputError::invalid(path, "its header is not a history's"));
+        }
+        let records = rows
+            .iter()
+            .enumerate()
+            .map(|(k, r)| {
+                let v: Vec<f64> = r
+                    .deserialize(None)
+                    .map_err(|e| OutputError::invalid(path, format!("row {}: {e}", k + 1)))?;
+                Ok(StepRecord::from_values(&v, bodies.len()))
+            })
+            .collect::<Result<Vec<_>, OutputError>>()?;
+        Ok(HistoryFile { bodies, records })
     }
 
-    /// Position of column `name`.
-    pub fn column(&self, name: &str) -> Option<usize> {
-        self.header.iter().position(|h| h == name)
+    /// Index of the rigid body `name`.
+    pub fn body(&self, name: &str) -> Option<usize> {
+        self.bodies.iter().position(|b| b == name)
     }
+}
+
+/// Reads timings.csv.
+///
+/// # Errors
+/// As [`HistoryFile::read`].
+pub fn read_timings(path: &Path) -> Result<Vec<TimingRecord>, OutputError> {
+    let mut r = csv::Reader::from_path(path).map_err(|e| csv_error(path, e))?;
+    r.deserialize()
+        .collect::<Result<Vec<TimingRecord>, _>>()
+        .map_err(|e| csv_error(path, e))
 }

@@ -9,7 +9,8 @@
 //! |-----------------|-----------------------------------------|
 //! | `*.vtu`         | [`write_mesh_vtu`], [`write_quadratic_vtu`], [`write_polylines_vtu`] |
 //! | `series.pvd`    | [`Series`]                              |
-//! | `history.csv`   | [`History`]                             |
+//! | `history.csv`   | [`History`] ([`StepRecord`] rows)       |
+//! | `timings.csv`   | [`TimingLog`] ([`TimingRecord`] rows)   |
 //! | `summary.json`  | [`write_json_atomic`]                   |
 //! | `*.png`, `*.svg`| [`line_chart`]                          |
 

@@ -13,7 +13,7 @@ use vtkio::model::{
 };
 use vtkio::xml::Compressor;
 
-/// zlib level used when compression is requested (DESIGN §9: 80k points
+/// zlib level used when compression is requested (docs/design.md §9: 80k points
 /// write in ≈ 0.5 s at a fifth of the raw size).
 const ZLIB_LEVEL: u32 = 6;
 

@@ -20,7 +20,7 @@
 //! their edge, so that they stay on the boundary.
 
 use super::{level_for, local_spacing, min_spacing, ParticleId, Particles, MAX_LEVEL};
-use crate::config::{Body, Point, Scene};
+use crate::scene::{Body, Point, Scene};
 use std::ops::ControlFlow;
 
 /// Relative tolerance (× body size) for a rigid vertex to lie on an edge.

@@ -6,7 +6,7 @@
 //! spacing `h(x)` in between) and inside it on nested, aligned triangular
 //! lattices whose level follows `h(x)`. Every particle except vertices and
 //! feature points then gets a tiny deterministic jitter (a hash of its id) so
-//! that no four particles are co-circular (DESIGN §5).
+//! that no four particles are co-circular (docs/design.md §5.4).
 
 mod fill;
 mod spacing;

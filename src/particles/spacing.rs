@@ -1,6 +1,6 @@
 //! The local particle spacing `h(x)` of a body and the lattice level it needs.
 
-use crate::config::Body;
+use crate::scene::Body;
 
 /// Deepest lattice level the fill will ever use (`h_l = spacing / 2^l`).
 pub const MAX_LEVEL: u32 = 24;

@@ -472,7 +472,7 @@ pub fn assemble_free_bodies(bodies: &[Rigid], dt: f64) -> PartAssembly {
 }
 
 /// Inertia and load of the free bodies, in the velocity-form objective
-/// (the particles' convention, DESIGN.md §2):
+/// (the particles' convention, docs/design.md §2.5):
 /// `½Δt⁻¹M|V − Vₙ|² − (M g + F)·V + ½Δt⁻¹I(ω − ωₙ)² − M_a ω`, i.e.
 /// `P = M/Δt` (`I/Δt`), `q = −M Vₙ/Δt − (M g + F)` (`−I ωₙ/Δt − M_a`).
 pub fn free_body_terms(bodies: &[Rigid], dt: f64) -> Vec<ColTerm> {
@@ -652,39 +652,6 @@ pub fn body_energy(
             e.work_driven += dt * (p[0] * vb[0] + p[1] * vb[1]);
         }
     }
-}
-
-/// Per-body history.csv columns, in order, after `NAME_`: bounding-box
-/// lower-left corner, force of the soil, reference-point (centroid)
-/// position, displacement, velocity, angular velocity, rotation, moment.
-pub const HISTORY_BODY_COLUMNS: [&str; 13] = [
-    "x", "y", "fx", "fy", "cx", "cy", "dx", "dy", "vx", "vy", "omega", "angle", "moment",
-];
-
-/// The per-body history values of a step (see [`HISTORY_BODY_COLUMNS`]),
-/// for the bodies as they were at the start of the step (positions) and the
-/// step's solved motion and loads.
-pub fn history_values(bodies: &[Rigid], forces: &[[f64; 2]], steps: &[BodyStep]) -> Vec<f64> {
-    let mut row = Vec::with_capacity(bodies.len() * HISTORY_BODY_COLUMNS.len());
-    for ((r, f), s) in bodies.iter().zip(forces).zip(steps) {
-        let (lo, _) = r.shape.bbox();
-        row.extend([
-            lo[0],
-            lo[1],
-            f[0],
-            f[1],
-            r.reference[0],
-            r.reference[1],
-            r.displacement[0],
-            r.displacement[1],
-            s.velocity[0],
-            s.velocity[1],
-            s.omega,
-            r.angle,
-            s.moment,
-        ]);
-    }
-    row
 }
 
 #[cfg(test)]

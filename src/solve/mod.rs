@@ -19,7 +19,7 @@ pub fn make_cone(c: &ConeKind) -> SupportedConeT<f64> {
 }
 
 /// How accurately the program was solved.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Accuracy {
     /// Within the requested tolerances.
     Full,

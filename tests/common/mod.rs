@@ -1,64 +1,22 @@
 //! Helpers shared by the output-comparison tests (resume, parts): history.csv
-//! equality except the wall-clock columns, byte equality with the first
-//! difference named.
+//! and summary.json equality, byte equality with the first difference named.
 #![allow(dead_code)]
 
 use std::path::Path;
 
-/// Wall-clock columns of history.csv: the only ones allowed to differ.
-pub const TIMING_COLUMNS: [&str; 4] = ["t_mesh", "t_assemble", "t_solve", "t_output"];
-
-/// Splits a history.csv into its header and rows of fields.
-pub fn read_history(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
-    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    let mut lines = text.lines();
-    let header: Vec<String> = lines
-        .next()
-        .unwrap_or_default()
-        .split(',')
-        .map(str::to_string)
-        .collect();
-    let rows = lines
-        .map(|l| l.split(',').map(str::to_string).collect())
-        .collect();
-    (header, rows)
+/// The step records of a history.csv.
+pub fn read_history(path: &Path) -> pfem::output::HistoryFile {
+    pfem::output::HistoryFile::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
-/// history.csv of `a` and `b` are identical except the timing columns:
-/// same header, same rows, every other column equal as a string.
+/// history.csv of `a` and `b` are the same bytes (wall-clock seconds live
+/// in timings.csv), and parse as the same records.
 pub fn assert_history_equal(a: &Path, b: &Path) {
-    let (ha, ra) = read_history(&a.join("history.csv"));
-    let (hb, rb) = read_history(&b.join("history.csv"));
-    assert_eq!(ha, hb, "history.csv headers differ");
-    for c in TIMING_COLUMNS {
-        assert!(ha.iter().any(|h| h == c), "history.csv has no column {c}");
-    }
+    assert_same_bytes(&a.join("history.csv"), &b.join("history.csv"));
     assert_eq!(
-        ha[pfem::driver::HISTORY_TIMING_COLUMNS].to_vec(),
-        TIMING_COLUMNS.to_vec(),
-        "HISTORY_TIMING_COLUMNS does not name the timing columns"
+        read_history(&a.join("history.csv")),
+        read_history(&b.join("history.csv"))
     );
-    assert_eq!(ra.len(), rb.len(), "history.csv row counts differ");
-    for (i, (x, y)) in ra.iter().zip(&rb).enumerate() {
-        assert_eq!(x.len(), ha.len(), "{}: row {} width", a.display(), i + 1);
-        assert_eq!(y.len(), ha.len(), "{}: row {} width", b.display(), i + 1);
-        for (k, name) in ha.iter().enumerate() {
-            if TIMING_COLUMNS.contains(&name.as_str()) {
-                continue;
-            }
-            assert_eq!(
-                x[k],
-                y[k],
-                "history.csv row {} (step {}), column {name}: {} has {}, {} has {}",
-                i + 1,
-                x[0],
-                a.display(),
-                x[k],
-                b.display(),
-                y[k]
-            );
-        }
-    }
 }
 
 /// The first leaf where two JSON values differ, as `path: a vs b`.

@@ -40,7 +40,7 @@ pub const MAX_CONTACT_ROWS: usize = 4;
 /// (vanishing with Δt). The adhesive (Tresca) interface dissipates
 /// `limit·‖tᵀΔv‖` through its auxiliary variable `u ≥ ‖tᵀΔv‖`; `limit` is
 /// a force, e.g. the adhesion `a` times the contact length (2-D) or area
-/// (3-D) attributed to the node (DESIGN.md §3).
+/// (3-D) attributed to the node (docs/design.md §3.6).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ContactCone {
     /// No friction: only the normal non-penetration row.

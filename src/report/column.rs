@@ -1,60 +1,59 @@
-//! Headline numbers of a run for summary.json: bearing capacity, granular
-//! column runout and height, per-body centroids.
+//! The granular column collapse (Lube et al. 2005): runout, height, fronts,
+//! deposit slope and failure plane, against Lube's laws and the static
+//! bounds on a deposit at rest.
 
 use crate::config::Scene;
-use crate::driver::{material_of, State, StepResult};
-use crate::output::HistoryTable;
 use crate::particles::fill_bodies;
-use std::path::Path;
+use crate::state::State;
+use crate::step::{material_of, StepResult};
 
-/// The alpha-shape mesh of the state's particles (particle ids, which are
-/// their indices), as the next step would build it.
-fn final_mesh(scene: &Scene, state: &State) -> Vec<[u64; 3]> {
-    let p = &state.particles;
-    let ids: Vec<u64> = p.id.iter().map(|i| i.0).collect();
-    let exclude = |c: [f64; 2]| state.rigid.iter().any(|r| r.shape.contains(c));
-    crate::remesh::mesh(&ids, &p.pos, &state.spacing, 1, scene.mesh.alpha, &exclude)
+/// The `granular_column` block of summary.json.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ColumnSummary {
+    /// Initial width L0.
+    pub initial_width: f64,
+    /// Initial height H0.
+    pub initial_height: f64,
+    /// a = H0/L0.
+    pub aspect_ratio: f64,
+    /// Runout L∞ from the wall, off the final mesh.
+    pub runout: f64,
+    /// Final height H∞, off the final mesh.
+    pub final_height: f64,
+    /// (L∞ − L0)/L0.
+    pub normalised_runout: f64,
+    /// The front behind which 99 % of the column's area lies, as (x − L0)/L0.
+    pub normalised_front_99: f64,
+    /// The same for 95 %.
+    pub normalised_front_95: f64,
+    /// Lube et al.'s (L∞ − L0)/L0 for this a.
+    pub lube_normalised_runout: f64,
+    /// H∞/H0.
+    pub final_height_over_initial: f64,
+    /// The first step's failure-plane angle.
+    pub failure_angle_deg: Option<f64>,
+    /// The steepest slope the material stands at rest.
+    pub repose_friction_angle_deg: Option<f64>,
+    /// The deposit's free-surface slope.
+    pub deposit_slope_deg: Option<f64>,
+    /// The least (L∞ − L0)/L0 of any deposit at rest ([`static_deposit_bounds`]).
+    pub static_bound_normalised_runout: Option<f64>,
+    /// The greatest H∞ of any deposit at rest.
+    pub static_bound_final_height: Option<f64>,
 }
 
-/// Whether each particle belongs to a triangle of the state's mesh, and
-/// whether it lies on the mesh's boundary (an edge of one triangle only).
-pub fn meshed_particles(scene: &Scene, state: &State) -> (Vec<bool>, Vec<bool>) {
-    let p = &state.particles;
-    let tris = final_mesh(scene, state);
-    let mut meshed = vec![false; p.len()];
-    for &id in tris.iter().flatten() {
+/// Whether each of `n` particles belongs to one of `triangles`, and whether
+/// it lies on their boundary (an edge of one triangle only).
+pub fn meshed_particles(n: usize, triangles: &[[u64; 3]]) -> (Vec<bool>, Vec<bool>) {
+    let mut meshed = vec![false; n];
+    for &id in triangles.iter().flatten() {
         meshed[id as usize] = true;
     }
-    let mut boundary = vec![false; p.len()];
-    for &id in crate::remesh::boundary_edges(&tris).iter().flatten() {
+    let mut boundary = vec![false; n];
+    for &id in crate::remesh::boundary_edges(triangles).iter().flatten() {
         boundary[id as usize] = true;
     }
     (meshed, boundary)
-}
-
-/// Per deformable body: particle count, centroid and bounding box.
-pub fn body_summary(scene: &Scene, state: &State) -> serde_json::Value {
-    let p = &state.particles;
-    let bodies: Vec<_> = scene
-        .bodies
-        .iter()
-        .enumerate()
-        .map(|(b, body)| {
-            let ids: Vec<usize> = (0..p.len()).filter(|&i| p.body[i] as usize == b).collect();
-            let n = ids.len().max(1) as f64;
-            let mut c = [0.0; 2];
-            let (mut lo, mut hi) = ([f64::MAX; 2], [f64::MIN; 2]);
-            for &i in &ids {
-                for k in 0..2 {
-                    c[k] += p.pos[i][k] / n;
-                    lo[k] = lo[k].min(p.pos[i][k]);
-                    hi[k] = hi[k].max(p.pos[i][k]);
-                }
-            }
-            serde_json::json!({"name": body.name, "particles": ids.len(), "centroid": c, "min": lo, "max": hi})
-        })
-        .collect();
-    bodies.into()
 }
 
 /// Headline numbers of a granular column collapse (Lube et al. 2005).
@@ -122,13 +121,15 @@ impl ColumnReport {
     }
 
     /// Runout and height are read off the particles that belong to the
-    /// final mesh; isolated particles thrown ahead of the front do not count.
+    /// triangles of the final mesh; isolated particles thrown ahead of the
+    /// front do not count.
     pub fn summary(
         &self,
         state: &State,
-        (meshed, boundary): (&[bool], &[bool]),
+        triangles: &[[u64; 3]],
         failure_angle: Option<f64>,
-    ) -> serde_json::Value {
+    ) -> ColumnSummary {
+        let (meshed, boundary) = meshed_particles(state.particles.len(), triangles);
         let p = &state.particles;
         let ids = (0..p.len()).filter(|&i| p.body[i] == self.body && meshed[i]);
         let runout = ids.clone().map(|i| p.pos[i][0]).fold(f64::MIN, f64::max) - self.x0;
@@ -150,23 +151,23 @@ impl ColumnReport {
             .map(|i| [p.pos[i][0] - self.x0, p.pos[i][1] - self.y0])
             .collect();
         let slope = deposit_slope(&surface, self.spacing);
-        serde_json::json!({
-            "initial_width": self.l0,
-            "initial_height": self.h0,
-            "aspect_ratio": a,
-            "runout": runout,
-            "final_height": height,
-            "normalised_runout": (runout - self.l0) / self.l0,
-            "normalised_front_99": front(0.99),
-            "normalised_front_95": front(0.95),
-            "lube_normalised_runout": lube,
-            "final_height_over_initial": height / self.h0,
-            "failure_angle_deg": failure_angle,
-            "repose_friction_angle_deg": self.tan_repose.map(|t| t.atan().to_degrees()),
-            "deposit_slope_deg": slope,
-            "static_bound_normalised_runout": bounds.map(|b| b.0),
-            "static_bound_final_height": bounds.map(|b| b.1 * self.l0),
-        })
+        ColumnSummary {
+            initial_width: self.l0,
+            initial_height: self.h0,
+            aspect_ratio: a,
+            runout,
+            final_height: height,
+            normalised_runout: (runout - self.l0) / self.l0,
+            normalised_front_99: front(0.99),
+            normalised_front_95: front(0.95),
+            lube_normalised_runout: lube,
+            final_height_over_initial: height / self.h0,
+            failure_angle_deg: failure_angle,
+            repose_friction_angle_deg: self.tan_repose.map(|t| t.atan().to_degrees()),
+            deposit_slope_deg: slope,
+            static_bound_normalised_runout: bounds.map(|b| b.0),
+            static_bound_final_height: bounds.map(|b| b.1 * self.l0),
+        }
     }
 }
 
@@ -326,343 +327,8 @@ pub fn failure_plane_angle(
     (rows >= 2 && sxy > 0.0).then(|| syy.atan2(sxy).to_degrees())
 }
 
-/// `F/(c·B)` at first contact: F the body's force against its motion, B its
-/// width across the motion, c the cohesion of the soil it touches.
-pub fn bearing_capacity(
-    scene: &Scene,
-    state: &State,
-    name: &str,
-    forces: &[[f64; 2]],
-) -> Option<f64> {
-    let bi = state.rigid.iter().position(|r| r.name == name)?;
-    let r = &state.rigid[bi];
-    let v = r.velocity;
-    let s = v[0].hypot(v[1]);
-    let f = forces.get(bi)?;
-    let force = -(f[0] * v[0] + f[1] * v[1]) / s;
-    let material = scene.bodies.first().map(|b| material_of(scene, b))?;
-    Some(force / (material.cohesion * r.width_across_motion()))
-}
-
-/// One moving rigid body's force–displacement curve, read from history.csv.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PenetrationCurve {
-    /// Body name.
-    pub name: String,
-    /// Unit direction of motion `u` (prescribed: its velocity at the start;
-    /// otherwise its total displacement's, or gravity's).
-    pub direction: [f64; 2],
-    /// Width across the motion, B (circle: its diameter).
-    pub width: f64,
-    /// Displacement along `u` at the start of each step.
-    pub depth: Vec<f64>,
-    /// Resistance `−F·u` of each step (F the soil's force on the body).
-    pub resistance: Vec<f64>,
-}
-
-/// Curves of every moving rigid body (prescribed with a nonzero velocity or
-/// a table, or free), from the rows of `history` (columns named as in
-/// `crate::rigid::HISTORY_BODY_COLUMNS`).
-pub fn penetration_curves(
-    scene: &Scene,
-    state: &State,
-    history: &HistoryTable,
-) -> Vec<PenetrationCurve> {
-    let rows = &history.rows;
-    let column = |name: &str| history.column(name);
-    let mut out = Vec::new();
-    for (b, r) in state.rigid.iter().enumerate() {
-        let def = &scene.rigid_bodies[b];
-        let moving = r.is_free() || def.velocity_table.is_some() || def.velocity != [0.0, 0.0];
-        let cols = ["dx", "dy", "fx", "fy"].map(|c| column(&format!("{}_{c}", r.name)));
-        let [Some(dx), Some(dy), Some(fx), Some(fy)] = cols else {
-            continue;
-        };
-        if !moving || rows.is_empty() {
-            continue;
-        }
-        let unit = |v: [f64; 2]| {
-            let s = v[0].hypot(v[1]);
-            (s > 0.0).then(|| [v[0] / s, v[1] / s])
-        };
-        let direction = if def.velocity_table.is_none() && !r.is_free() {
-            unit(def.velocity)
-        } else {
-            unit(r.displacement)
-        }
-        .or_else(|| unit(scene.gravity))
-        .unwrap_or([0.0, -1.0]);
-        let t = [-direction[1], direction[0]];
-        let width = match &def.shape {
-            crate::config::Shape::Circle { radius, .. } => 2.0 * radius,
-            s => {
-                let p: Vec<f64> = s
-                    .vertices()
-                    .iter()
-                    .map(|v| v[0] * t[0] + v[1] * t[1])
-                    .collect();
-                p.iter().cloned().fold(f64::MIN, f64::max)
-                    - p.iter().cloned().fold(f64::MAX, f64::min)
-            }
-        };
-        let along =
-            |row: &Vec<f64>, a: usize, b: usize| row[a] * direction[0] + row[b] * direction[1];
-        out.push(PenetrationCurve {
-            name: r.name.clone(),
-            direction,
-            width,
-            depth: rows.iter().map(|row| along(row, dx, dy)).collect(),
-            resistance: rows.iter().map(|row| -along(row, fx, fy)).collect(),
-        });
-    }
-    out
-}
-
-/// The largest cohesion of the scene's soils (0 if none is cohesive).
-fn soil_cohesion(scene: &Scene) -> f64 {
-    scene
-        .bodies
-        .iter()
-        .map(|b| material_of(scene, b).cohesion)
-        .fold(0.0, f64::max)
-}
-
-/// Writes `force_displacement.png` in `out` (every moving body's
-/// `F/(c·B)` against `d/B`, or `F` against `d` in a cohesionless scene)
-/// and returns the `report.penetration` summary: the named body's
-/// first-contact, final and deep factor (mean of `F/(c·B)` over the last
-/// fifth of the depth reached, with its spread), the largest step-to-step
-/// change beyond the first `0.05·B`, and its final embedment below the
-/// soil's initial top surface.
-///
-/// # Errors
-/// When the chart cannot be written.
-pub fn penetration_report(
-    scene: &Scene,
-    state: &State,
-    history: &HistoryTable,
-    out: &Path,
-) -> Result<Option<serde_json::Value>, crate::output::OutputError> {
-    let curves = penetration_curves(scene, state, history);
-    if curves.is_empty() {
-        return Ok(None);
-    }
-    let c = soil_cohesion(scene);
-    let norm = |k: &PenetrationCurve| {
-        if c > 0.0 {
-            (k.width, c * k.width)
-        } else {
-            (1.0, 1.0)
-        }
-    };
-    let series: Vec<crate::output::Series2> = curves
-        .iter()
-        .map(|k| {
-            let (l, f) = norm(k);
-            crate::output::Series2 {
-                name: k.name.clone(),
-                points: k
-                    .depth
-                    .iter()
-                    .zip(&k.resistance)
-                    .map(|(d, r)| (d / l, r / f))
-                    .filter(|p| p.0.is_finite() && p.1.is_finite())
-                    .collect(),
-            }
-        })
-        .collect();
-    let (xl, yl) = if c > 0.0 {
-        ("displacement along the motion / B", "resistance F / (c·B)")
-    } else {
-        ("displacement along the motion (m)", "resistance F (N/m)")
-    };
-    crate::output::line_chart(
-        &out.join("force_displacement.png"),
-        &format!("{}: force against displacement", scene.name),
-        xl,
-        yl,
-        &series,
-        false,
-        false,
-    )?;
-    let Some(name) = &scene.report.penetration else {
-        return Ok(None);
-    };
-    let Some(k) = curves.iter().find(|k| &k.name == name) else {
-        return Ok(None);
-    };
-    let (l, f) = norm(k);
-    let factor: Vec<f64> = k.resistance.iter().map(|r| r / f).collect();
-    let depth: Vec<f64> = k.depth.iter().map(|d| d / l).collect();
-    let reached = depth.iter().cloned().fold(0.0, f64::max);
-    let deep: Vec<f64> = depth
-        .iter()
-        .zip(&factor)
-        .filter(|(d, _)| **d >= 0.8 * reached)
-        .map(|(_, f)| *f)
-        .collect();
-    let mean = deep.iter().sum::<f64>() / deep.len().max(1) as f64;
-    let spread = deep.iter().cloned().fold(f64::MIN, f64::max)
-        - deep.iter().cloned().fold(f64::MAX, f64::min);
-    // First contact: the first step with a resistance above 1 % of the
-    // largest (a free body falls out of contact first).
-    let fmax = factor.iter().cloned().fold(0.0, f64::max);
-    let first = factor.iter().position(|f| *f > 0.01 * fmax);
-    let d0 = first.map_or(0.0, |i| depth[i]);
-    let max_jump = factor
-        .windows(2)
-        .zip(&depth[1..])
-        .filter(|(w, d)| **d - d0 >= 0.05 && w[0] > 0.0)
-        .map(|(w, _)| ((w[1] - w[0]) / w[0]).abs())
-        .fold(0.0, f64::max);
-    let top = scene
-        .bodies
-        .iter()
-        .map(|b| b.shape.bbox().1[1])
-        .fold(f64::MIN, f64::max);
-    let bi = state
-        .rigid
-        .iter()
-        .position(|r| &r.name == name)
-        .unwrap_or(0);
-    let (lo, _) = state.rigid[bi].shape.bbox();
-    let behind = [-k.direction[0], -k.direction[1]];
-    let pos = &state.particles.pos;
-    let cover = ray_length_inside(
-        state.rigid[bi].shape.centroid(),
-        behind,
-        final_mesh(scene, state)
-            .iter()
-            .map(|t| t.map(|i| pos[i as usize])),
-    );
-    Ok(Some(serde_json::json!({
-        "body": name,
-        "width": k.width,
-        "cohesion": c,
-        "direction": k.direction,
-        "first_contact_depth": first.map(|i| depth[i]),
-        "first_contact_factor": first.map(|i| factor[i]),
-        "final_depth": depth.last(),
-        "final_factor": factor.last(),
-        "deep_factor_mean": mean,
-        "deep_factor_spread": spread,
-        "deep_factor_steps": deep.len(),
-        "max_step_change_beyond_0.05B_after_contact": max_jump,
-        "embedment_below_initial_surface": top - lo[1],
-        "final_velocity": state.rigid[bi].velocity,
-        "soil_cover_behind": cover,
-        "soil_cover_behind_over_width": cover / k.width,
-    })))
-}
-
-/// Tie-break for a ray running exactly along a triangle's edge `a → b`
-/// (the rasteriser's top-left rule): taken counter-clockwise, the edge
-/// belongs to its triangle when it points down, or left if horizontal. The
-/// two triangles that share an edge run it in opposite directions, so
-/// exactly one of them owns it.
-fn owns_edge(orient: f64, a: [f64; 2], b: [f64; 2]) -> bool {
-    let s = orient.signum();
-    let (ex, ey) = (s * (b[0] - a[0]), s * (b[1] - a[1]));
-    ey < 0.0 || (ey == 0.0 && ex < 0.0)
-}
-
-/// Length of the ray `from + t·dir` (t ≥ 0, `dir` a unit vector) that lies
-/// inside the triangles (which must not overlap). Started at a penetrator's
-/// centroid and pointed against its motion, it is the thickness of soil
-/// that has closed behind it: zero while the trench it cut stays open.
-pub fn ray_length_inside(
-    from: [f64; 2],
-    dir: [f64; 2],
-    triangles: impl Iterator<Item = [[f64; 2]; 3]>,
-) -> f64 {
-    let mut total = 0.0;
-    for t in triangles {
-        // Signed area decides which side of each edge is inside.
-        let orient =
-            (t[1][0] - t[0][0]) * (t[2][1] - t[0][1]) - (t[1][1] - t[0][1]) * (t[2][0] - t[0][0]);
-        if orient == 0.0 {
-            continue;
-        }
-        let (mut lo, mut hi) = (0.0f64, f64::INFINITY);
-        for e in 0..3 {
-            let (a, b) = (t[e], t[(e + 1) % 3]);
-            // Inside: orient·cross(b − a, p − a) ≥ 0 for p = from + t·dir,
-            // which is linear in t: f0 + t·f1 ≥ 0.
-            let cross = |p: [f64; 2]| (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]);
-            let f0 = orient.signum() * cross(from);
-            let f1 = orient.signum() * ((b[0] - a[0]) * dir[1] - (b[1] - a[1]) * dir[0]);
-            if f1 > 0.0 {
-                lo = lo.max(-f0 / f1);
-            } else if f1 < 0.0 {
-                hi = hi.min(-f0 / f1);
-            } else if f0 < 0.0 || (f0 == 0.0 && !owns_edge(orient, a, b)) {
-                // Parallel to the edge and outside it, or running along it:
-                // an edge shared by two triangles is counted once.
-                hi = lo;
-            }
-        }
-        if hi > lo {
-            total += hi - lo;
-        }
-    }
-    total
-}
-
-/// Sums over all steps of the energy columns of history.csv
-/// (`crate::energy::HISTORY_ENERGY_COLUMNS`): how the work done was spent
-/// over the run; with `energy_residual_max`, the largest relative residual
-/// over the steps whose terms exceed 1e-6 of the run's largest step (the
-/// others are at rest, their terms solver noise), `steps_at_rest`, and
-/// `energy_misfit_max`, the largest absolute misfit of any step.
-pub fn energy_totals(history: &HistoryTable) -> Option<serde_json::Value> {
-    let rows = &history.rows;
-    let col = |name: &str| history.column(name);
-    let mut out = serde_json::Map::new();
-    let tk: Vec<usize> = crate::energy::SCALE_COLUMNS
-        .iter()
-        .map(|t| col(t))
-        .collect::<Option<_>>()?;
-    let scale: Vec<f64> = rows
-        .iter()
-        .map(|r| tk.iter().map(|&k| r[k].abs()).sum())
-        .collect();
-    let largest = scale.iter().cloned().fold(0.0, f64::max);
-    for name in crate::energy::HISTORY_ENERGY_COLUMNS {
-        let k = col(name)?;
-        match name {
-            "energy_residual" => {
-                let moving = rows
-                    .iter()
-                    .zip(&scale)
-                    .filter(|(_, s)| **s >= 1e-6 * largest);
-                let worst = moving.map(|(r, _)| r[k]).fold(0.0, f64::max);
-                out.insert("energy_residual_max".into(), worst.into());
-                let rest = scale.iter().filter(|s| **s < 1e-6 * largest).count();
-                out.insert("steps_at_rest".into(), rest.into());
-            }
-            "energy_misfit" => {
-                let worst = rows.iter().map(|r| r[k]).fold(0.0, f64::max);
-                out.insert("energy_misfit_max".into(), worst.into());
-            }
-            _ => {
-                out.insert(name.into(), rows.iter().map(|r| r[k]).sum::<f64>().into());
-            }
-        }
-    }
-    Some(out.into())
-}
-
 #[cfg(test)]
 mod tests {
-    use super::ray_length_inside;
-
-    /// The unit square as two triangles, one clockwise and one not.
-    fn square() -> Vec<[[f64; 2]; 3]> {
-        vec![
-            [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]],
-            [[0.0, 0.0], [0.0, 1.0], [1.0, 1.0]],
-        ]
-    }
 
     /// 100 unit-weight points at x = 1 … 100: the 95 % point is x = 95 and
     /// the 99 % point x = 99; a heavy point moves the quantile to itself.
@@ -805,31 +471,5 @@ mod tests {
             ([0.0, 0.02], false),
         ];
         assert_eq!(super::failure_plane_angle(&still, [0.2, 0.0], 0.01), None);
-    }
-
-    #[test]
-    fn ray_length_inside_triangles() {
-        let up = [0.0, 1.0];
-        let len =
-            |from: [f64; 2], dir: [f64; 2]| ray_length_inside(from, dir, square().into_iter());
-        // From below, through the whole square (both triangles, split at the
-        // diagonal): 1.
-        assert!((len([0.3, -2.0], up) - 1.0).abs() < 1e-15);
-        // From inside: the part above the start.
-        assert!((len([0.3, 0.25], up) - 0.75).abs() < 1e-15);
-        // Pointing away, or passing beside: nothing.
-        assert_eq!(len([0.3, 2.0], up), 0.0);
-        assert_eq!(len([1.5, -2.0], up), 0.0);
-        // Along the diagonal direction from the origin: √2.
-        let d = std::f64::consts::FRAC_1_SQRT_2;
-        assert!((len([-1.0, -1.0], [d, d]) - 2f64.sqrt()).abs() < 1e-12);
-        // The same diagonal the other way round, and down the shared edge
-        // of two squares side by side: counted once.
-        assert!((len([2.0, 2.0], [-d, -d]) - 2f64.sqrt()).abs() < 1e-12);
-        let two: Vec<[[f64; 2]; 3]> = square()
-            .into_iter()
-            .chain(square().into_iter().map(|t| t.map(|p| [p[0] + 1.0, p[1]])))
-            .collect();
-        assert!((ray_length_inside([1.0, -1.0], up, two.into_iter()) - 1.0).abs() < 1e-15);
     }
 }

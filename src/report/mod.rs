@@ -1,0 +1,83 @@
+//! Headline numbers of a run, as pure functions of its typed records and
+//! final state: bearing capacity, the granular column's runout, height and
+//! bounds, penetration factors, the energy totals, per-body extents, all
+//! gathered in a typed [`Summary`] (summary.json). Nothing here meshes,
+//! reads files or draws; the driver hands in the final mesh and the step
+//! records, and `crate::output` draws the charts.
+
+mod column;
+mod energy;
+mod penetration;
+mod summary;
+
+pub use column::*;
+pub use energy::*;
+pub use penetration::*;
+pub use summary::*;
+
+use crate::config::Scene;
+use crate::state::State;
+use crate::step::material_of;
+
+/// `F/(c·B)` at first contact: F the body's force against its motion, B its
+/// width across the motion, c the cohesion of the soil it touches.
+pub fn bearing_capacity(
+    scene: &Scene,
+    state: &State,
+    name: &str,
+    forces: &[[f64; 2]],
+) -> Option<f64> {
+    let bi = state.rigid.iter().position(|r| r.name == name)?;
+    let r = &state.rigid[bi];
+    let v = r.velocity;
+    let s = v[0].hypot(v[1]);
+    let f = forces.get(bi)?;
+    let force = -(f[0] * v[0] + f[1] * v[1]) / s;
+    let material = scene.bodies.first().map(|b| material_of(scene, b))?;
+    Some(force / (material.cohesion * r.width_across_motion()))
+}
+
+/// A deformable body at the end of the run.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct BodySummary {
+    /// Name.
+    pub name: String,
+    /// Particles.
+    pub particles: usize,
+    /// Mean particle position.
+    pub centroid: [f64; 2],
+    /// Lower-left corner of its particles' bounding box.
+    pub min: [f64; 2],
+    /// Upper-right corner.
+    pub max: [f64; 2],
+}
+
+/// Per deformable body: particle count, centroid and bounding box.
+pub fn body_summary(scene: &Scene, state: &State) -> Vec<BodySummary> {
+    let p = &state.particles;
+    scene
+        .bodies
+        .iter()
+        .enumerate()
+        .map(|(b, body)| {
+            let ids: Vec<usize> = (0..p.len()).filter(|&i| p.body[i] as usize == b).collect();
+            let n = ids.len().max(1) as f64;
+            let mut c = [0.0; 2];
+            let (mut lo, mut hi) = ([f64::MAX; 2], [f64::MIN; 2]);
+            for &i in &ids {
+                for k in 0..2 {
+                    c[k] += p.pos[i][k] / n;
+                    lo[k] = lo[k].min(p.pos[i][k]);
+                    hi[k] = hi[k].max(p.pos[i][k]);
+                }
+            }
+            BodySummary {
+                name: body.name.clone(),
+                particles: ids.len(),
+                centroid: c,
+                min: lo,
+                max: hi,
+            }
+        })
+        .collect()
+}

@@ -1,0 +1,174 @@
+//! One time step, phase by phase:
+//!
+//! ```text
+//! partition → remesh → ┌ assemble → solve → recover ┐ → (observe) → update
+//!                      └── pressure passes, Δt/2 retries ┘
+//! ```
+//!
+//! Each phase returns a finished, typed value and runs inside a timer scope
+//! ([`timing`]). The geometric phases depend on the state only and run once;
+//! assembly, solve and recovery run once per pass of the pressure iteration
+//! ([`pressure`]) and per attempt of the step-size control ([`retry`]). The
+//! data flow and the program's signs are described in `docs/design.md`.
+
+pub mod assemble;
+pub mod pressure;
+pub mod recover;
+pub mod remesh;
+pub mod retry;
+pub mod solve;
+pub mod timing;
+pub mod update;
+
+pub use assemble::{assemble, Assembled};
+pub use pressure::{PressureIteration, MAX_PRESSURE_ITERATIONS, PRESSURE_TOLERANCE};
+pub use recover::{lagged_pressure, mean_stress, particle_mean, stress_points, StepResult};
+pub use remesh::{boundary_nodes, partition, remesh, Mesh, Split};
+pub use timing::{Phase, Timer, Timings};
+pub use update::update;
+
+use crate::assembly::MaterialForm;
+use crate::config::{Material, Scene};
+use crate::error::Error;
+use crate::parallel::Comm;
+use crate::state::State;
+
+/// What every step of a run shares: the scene, the decomposition, the
+/// communicator and the per-body material forms (built once per run).
+pub struct Context<'a> {
+    /// The scene.
+    pub scene: &'a Scene,
+    /// Number of kd parts (at least the number of ranks).
+    pub parts: usize,
+    /// The ranks.
+    pub comm: &'a dyn Comm,
+    /// Material form of each deformable body, in body order.
+    pub forms: Vec<MaterialForm>,
+    /// Cohesion of each deformable body's material, in body order.
+    pub cohesion: Vec<f64>,
+    /// Whether some material is pressure-dependent (non-associated), so the
+    /// step runs the pressure iteration.
+    pub lagged: bool,
+}
+
+impl<'a> Context<'a> {
+    /// The context of a run of `scene` split into `parts` parts.
+    ///
+    /// # Panics
+    /// If `parts` is smaller than the number of ranks.
+    pub fn new(scene: &'a Scene, parts: usize, comm: &'a dyn Comm) -> Self {
+        let parts = parts.max(1);
+        assert!(
+            parts >= comm.size(),
+            "{parts} parts for {} ranks",
+            comm.size()
+        );
+        let forms: Vec<MaterialForm> = scene
+            .bodies
+            .iter()
+            .map(|b| MaterialForm::new(material_of(scene, b)))
+            .collect();
+        Context {
+            scene,
+            parts,
+            comm,
+            lagged: forms.iter().any(|m| m.pressure_dependent.is_some()),
+            cohesion: scene
+                .bodies
+                .iter()
+                .map(|b| material_of(scene, b).cohesion)
+                .collect(),
+            forms,
+        }
+    }
+}
+
+/// The material of a body (names are checked by validation).
+pub fn material_of<'a>(scene: &'a Scene, body: &crate::config::Body) -> &'a Material {
+    scene
+        .materials
+        .iter()
+        .find(|m| m.name == body.material)
+        .expect("validated material name")
+}
+
+/// A solved step, before the update.
+#[derive(Debug, Clone)]
+pub struct Solved {
+    /// The step's mesh.
+    pub mesh: Mesh,
+    /// The program of the accepted attempt's last pass.
+    pub assembled: Assembled,
+    /// Its fields.
+    pub fields: StepResult,
+    /// How its pressure iteration ended.
+    pub pressure: PressureIteration,
+    /// Δt used.
+    pub dt: f64,
+    /// Retries needed.
+    pub retries: u32,
+    /// Wall seconds per phase, every attempt and pass included (output: 0;
+    /// the observer times its own).
+    pub timings: Timings,
+}
+
+/// Solves one step from `state`: partition → remesh → (assemble → solve →
+/// recover, per pressure pass and Δt attempt).
+///
+/// # Errors
+/// [`Error::Mesh`] for an empty mesh; [`Error::Solve`], with the step, when
+/// every retry failed.
+pub fn solve_step(ctx: &Context, state: &State) -> Result<Solved, Error> {
+    let timer = Timer::default();
+    let split = timer.time(Phase::Mesh, || partition(ctx, state));
+    let mesh = timer.time(Phase::Mesh, || remesh(ctx, state, split));
+    let accepted = retry::halving(ctx, state, &mesh, |dt| {
+        let (asm, fields, iteration) = pressure::iterate(ctx, state, |p| {
+            let asm = timer.time(Phase::Assemble, || assemble(ctx, state, &mesh, dt, p));
+            let sol = timer.time(Phase::Solve, || {
+                solve::solve_on_root(ctx, &mesh, &asm.program)
+            })?;
+            let fields = timer.time(Phase::Solve, || {
+                recover::recover_on_root(ctx, state, &mesh, &asm, sol, dt, p)
+            });
+            Ok((asm, fields))
+        })?;
+        Ok(((asm, iteration), fields))
+    })?;
+    let ((assembled, pressure), fields) = (accepted.value, accepted.fields);
+    Ok(Solved {
+        mesh,
+        assembled,
+        fields,
+        pressure,
+        dt: accepted.dt,
+        retries: accepted.retries,
+        timings: timer.timings(),
+    })
+}
+
+/// One whole step: solves it ([`solve_step`]), lets `observe` see the
+/// configuration at the start of the step with the solved fields (output,
+/// records), then advances the state ([`update`]).
+///
+/// # Errors
+/// As [`solve_step`], or `observe`'s error (the state is then not advanced).
+pub fn step<T>(
+    ctx: &Context,
+    state: &mut State,
+    observe: impl FnOnce(&State, &Solved) -> Result<T, Error>,
+) -> Result<T, Error> {
+    let solved = solve_step(ctx, state)?;
+    let seen = observe(state, &solved)?;
+    update(ctx, state, &solved);
+    Ok(seen)
+}
+
+/// The mesh and program of the current state for a step of length `dt`
+/// with the lagged pressure `pressure`: the phases before the solve, for
+/// tests and benchmarks that look at the program itself.
+pub fn prepare(ctx: &Context, state: &State, dt: f64, pressure: &[f64]) -> (Mesh, Assembled) {
+    let mesh = remesh(ctx, state, partition(ctx, state));
+    let asm = assemble(ctx, state, &mesh, dt, pressure);
+    (mesh, asm)
+}

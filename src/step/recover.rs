@@ -1,0 +1,299 @@
+//! The recovery phase: the step's fields read back from the solution on
+//! rank 0 — velocities, stresses, strain rates, dissipation, rigid-body
+//! forces, the energy budget — and the particle fields recovered from the
+//! stress points; the result is broadcast to every rank.
+
+use super::assemble::Assembled;
+use super::remesh::Mesh;
+use super::Context;
+use crate::assembly::{
+    lumped_fraction, stress_point_operators, stress_point_value, ColKey, RowKey, OPS_LEN,
+};
+use crate::config::{ElementKind, Mode};
+use crate::energy::EnergyBudget;
+use crate::mesh::NodeKey;
+use crate::parallel;
+use crate::rigid::{body_energy, body_loads, body_steps, soil_contact_forces, BodyStep};
+use crate::solve::{Accuracy, Solution};
+use crate::state::State;
+use pfem_kernels::{stress_from_multipliers, D2};
+use std::collections::HashMap;
+
+/// What a solved step yields (computed on rank 0, broadcast to every rank).
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct StepResult {
+    /// Velocity of every particle at the end of the step.
+    pub velocity: Vec<[f64; 2]>,
+    /// Stress `(σx, σy, τxy)` per element stress point (3 per T6, 1 per T3).
+    pub stress: Vec<[f64; 3]>,
+    /// Plastic dissipation per element (power).
+    pub dissipation: Vec<f64>,
+    /// Force of the soil on each rigid body.
+    pub forces: Vec<[f64; 2]>,
+    /// Per rigid body: velocity, angular velocity and moment of the soil
+    /// (free bodies: solved; prescribed: as driven).
+    pub bodies: Vec<BodyStep>,
+    /// The step's discrete energy budget.
+    pub energy: EnergyBudget,
+    /// Interior-point iterations.
+    pub iterations: u32,
+    /// How accurately Clarabel solved the program.
+    pub accuracy: Accuracy,
+    /// Objective value.
+    pub objective: f64,
+    /// Kinetic energy of the new velocities with the lumped mass, `½ vᵀMv`.
+    pub kinetic_energy: f64,
+    /// Mean stress at each particle (tension positive): for non-associated
+    /// materials the pressure the iteration lags into the next solve
+    /// ([`lagged_pressure`]), otherwise the particles' [`mean_stress`].
+    pub pressure: Vec<f64>,
+    /// Stress at each particle (see [`particle_mean`]).
+    pub particle_stress: Vec<[f64; 3]>,
+    /// Strain rate `(ε̇x, ε̇y, ε̇xy)` per element stress point.
+    pub strain_rate: Vec<[f64; 3]>,
+    /// Strain rate at each particle: the mean over the stress points it
+    /// carries (see [`particle_mean`]).
+    pub particle_strain_rate: Vec<[f64; 3]>,
+}
+
+/// Rank 0 reads the fields of `sol` (see [`extract`]); every rank receives
+/// them.
+pub fn recover_on_root(
+    ctx: &Context,
+    state: &State,
+    mesh: &Mesh,
+    asm: &Assembled,
+    sol: Option<Solution>,
+    dt: f64,
+    pressure: &[f64],
+) -> StepResult {
+    let res = sol.map(|sol| extract(ctx, state, mesh, asm, &sol, dt, pressure));
+    parallel::broadcast(ctx.comm, res)
+}
+
+/// Reads velocities, stresses, dissipation and body forces from a solution,
+/// and recovers the particle fields.
+pub fn extract(
+    ctx: &Context,
+    state: &State,
+    mesh: &Mesh,
+    asm: &Assembled,
+    sol: &Solution,
+    dt: f64,
+    pressure: &[f64],
+) -> StepResult {
+    let scene = ctx.scene;
+    let prog = &asm.program;
+    let col = |k: ColKey| prog.cols.binary_search(&k).ok();
+    let mut velocity = state.particles.vel.clone();
+    for (i, v) in velocity.iter_mut().enumerate() {
+        let key = NodeKey::vertex(state.particles.id[i].0);
+        if let (Some(jx), Some(jy)) = (col(ColKey::Vel(key, 0)), col(ColKey::Vel(key, 1))) {
+            *v = [sol.x[jx], sol.x[jy]];
+        }
+    }
+    let rows: HashMap<RowKey, (usize, usize)> = prog
+        .groups
+        .iter()
+        .map(|g| (g.key, (g.row, g.cone.dim())))
+        .collect();
+    let z_of = |k: RowKey| rows.get(&k).map(|&(r, d)| sol.z[r..r + d].to_vec());
+    let forms = &ctx.forms;
+    let points = stress_points(scene.mesh.element);
+    let mut stress = Vec::with_capacity(mesh.elements.len() * points);
+    let mut dissipation = Vec::with_capacity(mesh.elements.len());
+    let mut ops = [0.0; OPS_LEN];
+    let mut energy = EnergyBudget::default();
+    let inertia = scene.mode == Mode::Dynamic;
+    let lagged = |id: u64| pressure.get(id as usize).copied().unwrap_or(0.0);
+    let plastic = |id: u64| state.plastic_strain_of(id);
+    let mut strain_rate = Vec::with_capacity(mesh.elements.len() * points);
+    for e in &mesh.elements {
+        let material = &forms[e.body as usize];
+        let (nodes, _, area) = stress_point_operators(e, scene.mesh.element, &mut ops);
+        let v: Vec<f64> = e.nodes[..nodes]
+            .iter()
+            .flat_map(|n| [0u8, 1].map(|c| col(ColKey::Vel(*n, c)).map_or(0.0, |j| sol.x[j])))
+            .collect();
+        let mass = material.density * area;
+        for a in 0..nodes {
+            let m = mass * lumped_fraction(nodes, a);
+            let va = [v[2 * a], v[2 * a + 1]];
+            energy.add_node(m, e.vel[a], va, scene.gravity, dt, inertia);
+        }
+        let cols = 2 * nodes;
+        // Plastic power: Σ_k σ_k · Ē_k v (the dissipation at the optimum).
+        let mut d = 0.0;
+        for k in 0..points {
+            let (form, scale) = material.point_form(
+                stress_point_value(e, k, points, &lagged),
+                stress_point_value(e, k, points, &plastic),
+            );
+            let mut z = Vec::with_capacity(form.rows());
+            for sub in 0..form.cones.len() as u8 {
+                z.extend(z_of(RowKey::Stress(e.key, k as u8, sub)).unwrap_or_default());
+            }
+            let mut s = [0.0; 3];
+            stress_from_multipliers::<D2>(&form, &z, &mut s);
+            // A pressure-dependent point's objective dᵀĒv was scaled by its
+            // strength: so is the d in σ = d − Gᵀz.
+            if let Some(scale) = scale {
+                for (si, di) in s.iter_mut().zip(&form.objective_e) {
+                    *si += (scale - 1.0) * di;
+                }
+            }
+            let ebar = &ops[k * 3 * cols..(k + 1) * 3 * cols];
+            // Ē_k v = ∫ λ_k ε̇ (T6; ∫ λ_k = A/3) or ∫ ε̇ (T3): the point's
+            // mean strain rate, Mandel order.
+            let weight = area / points as f64;
+            let mut rate = [0.0; 3];
+            for (i, si) in s.iter().enumerate() {
+                let ev = (0..cols).map(|c| ebar[i * cols + c] * v[c]).sum::<f64>();
+                d += si * ev;
+                rate[i] = ev / weight;
+            }
+            stress.push([s[0], s[1], s[2] * std::f64::consts::FRAC_1_SQRT_2]);
+            strain_rate.push([rate[0], rate[1], rate[2] * std::f64::consts::FRAC_1_SQRT_2]);
+        }
+        dissipation.push(d);
+    }
+    let bodies = body_steps(&state.rigid, &|k| col(k).map(|j| sol.x[j]));
+    let p_soil = soil_contact_forces(&asm.contacts, &state.rigid, dt, &z_of);
+    let loads = body_loads(&asm.contacts, &state.rigid, &p_soil);
+    let forces: Vec<[f64; 2]> = loads.iter().map(|l| l.force).collect();
+    let bodies: Vec<BodyStep> = bodies
+        .into_iter()
+        .zip(&loads)
+        .map(|(b, l)| BodyStep {
+            moment: l.moment,
+            ..b
+        })
+        .collect();
+    energy.dissipation_plastic = dt * dissipation.iter().sum::<f64>();
+    body_energy(
+        &mut energy,
+        &state.rigid,
+        &bodies,
+        &asm.contacts,
+        &p_soil,
+        &|id| {
+            col(ColKey::Vel(id, 0))
+                .zip(col(ColKey::Vel(id, 1)))
+                .map(|(a, b)| [sol.x[a], sol.x[b]])
+        },
+        dt,
+    );
+    // P holds M/Δt on the velocity columns.
+    let p = &prog.p;
+    let kinetic_energy = (0..p.n)
+        .flat_map(|j| (p.colptr[j]..p.colptr[j + 1]).map(move |k| (j, k)))
+        .filter(|&(j, k)| p.rowval[k] == j)
+        .map(|(j, k)| 0.5 * p.nzval[k] * dt * sol.x[j] * sol.x[j])
+        .sum();
+    let n = state.particles.len();
+    let particle_stress = particle_mean(scene.mesh.element, n, mesh, &stress);
+    let particle_strain_rate = particle_mean(scene.mesh.element, n, mesh, &strain_rate);
+    let pressure = if ctx.lagged {
+        lagged_pressure(scene.mesh.element, n, mesh, &stress)
+    } else {
+        mean_stress(&particle_stress)
+    };
+    StepResult {
+        velocity,
+        stress,
+        dissipation,
+        forces,
+        bodies,
+        energy,
+        iterations: sol.iterations,
+        accuracy: sol.accuracy,
+        objective: sol.objective,
+        kinetic_energy,
+        pressure,
+        particle_stress,
+        strain_rate,
+        particle_strain_rate,
+    }
+}
+
+/// Stress points per element: the three vertices of a T6, the one point
+/// of a T3.
+pub fn stress_points(kind: ElementKind) -> usize {
+    if kind == ElementKind::T6 {
+        3
+    } else {
+        1
+    }
+}
+
+/// A per-stress-point field (3 per T6, 1 per T3) averaged at each of the
+/// `n` particles over the stress points it carries (T6: element vertices;
+/// T3: the element's one point); zero for particles in no element.
+pub fn particle_mean(
+    kind: ElementKind,
+    n: usize,
+    mesh: &Mesh,
+    field: &[[f64; 3]],
+) -> Vec<[f64; 3]> {
+    let points = stress_points(kind);
+    let mut sum = vec![[0.0; 3]; n];
+    let mut cnt = vec![0.0; n];
+    for (ei, e) in mesh.elements.iter().enumerate() {
+        for (k, &id) in e.key.iter().enumerate() {
+            let s = field[ei * points + if points == 3 { k } else { 0 }];
+            for c in 0..3 {
+                sum[id as usize][c] += s[c];
+            }
+            cnt[id as usize] += 1.0;
+        }
+    }
+    sum.iter()
+        .zip(&cnt)
+        .map(|(s, &c)| {
+            if c > 0.0 {
+                [s[0] / c, s[1] / c, s[2] / c]
+            } else {
+                [0.0; 3]
+            }
+        })
+        .collect()
+}
+
+/// The lagged mean stress of the pressure iteration at each of the `n`
+/// particles: the area-weighted mean, over the particle's elements, of each
+/// element's mean of `(σx + σy)/2` over its stress points; zero for
+/// particles in no element.
+///
+/// Element means rather than the vertex values of [`particle_mean`]: a
+/// stress point's own mean stress is poorly determined where the point is
+/// rigid or sits on a contact corner (the toe of a column on a rough floor
+/// swung between ±4·10⁴ Pa, twenty times the geostatic stress, from one
+/// pass to the next), and fed back as strength it kept the iteration from
+/// converging.
+pub fn lagged_pressure(kind: ElementKind, n: usize, mesh: &Mesh, stress: &[[f64; 3]]) -> Vec<f64> {
+    let points = stress_points(kind);
+    let mut sum = vec![0.0; n];
+    let mut weight = vec![0.0; n];
+    for (ei, e) in mesh.elements.iter().enumerate() {
+        let area = e.area();
+        let mean = stress[ei * points..(ei + 1) * points]
+            .iter()
+            .map(|s| 0.5 * (s[0] + s[1]))
+            .sum::<f64>()
+            / points as f64;
+        for &id in &e.key {
+            sum[id as usize] += area * mean;
+            weight[id as usize] += area;
+        }
+    }
+    sum.iter()
+        .zip(&weight)
+        .map(|(s, &w)| if w > 0.0 { s / w } else { 0.0 })
+        .collect()
+}
+
+/// Mean in-plane stress `(σx + σy)/2` (tension positive) of each
+/// particle's stress (from [`particle_mean`]).
+pub fn mean_stress(stress: &[[f64; 3]]) -> Vec<f64> {
+    stress.iter().map(|s| 0.5 * (s[0] + s[1])).collect()
+}

@@ -1,0 +1,89 @@
+//! Step-size control: after a solver failure, or (dynamic mode) a particle
+//! moving more than `time.max_crossing` of its spacing, the step is retried
+//! with Δt/2, up to `time.max_retries` times. Every rank takes the same
+//! decisions from the same broadcast fields.
+
+use super::recover::StepResult;
+use super::remesh::Mesh;
+use super::solve::Unsolved;
+use super::Context;
+use crate::config::Mode;
+use crate::error::Error;
+use crate::state::State;
+
+/// The accepted attempt of a step.
+#[derive(Debug, Clone)]
+pub struct Accepted<T> {
+    /// What the attempt produced beside its fields.
+    pub value: T,
+    /// Its fields.
+    pub fields: StepResult,
+    /// Δt used.
+    pub dt: f64,
+    /// Retries needed.
+    pub retries: u32,
+}
+
+/// Runs `attempt` at the scene's Δt, halving it after a failure or an
+/// excessive crossing while retries remain.
+///
+/// # Errors
+/// [`Error::Mesh`] when the mesh has no elements; the last solver failure,
+/// with the step, when every retry failed.
+pub fn halving<T>(
+    ctx: &Context,
+    state: &State,
+    mesh: &Mesh,
+    mut attempt: impl FnMut(f64) -> Result<(T, StepResult), Unsolved>,
+) -> Result<Accepted<T>, Error> {
+    let scene = ctx.scene;
+    let mut dt = scene.time.dt;
+    let mut retries = 0;
+    loop {
+        let can_retry = retries < scene.time.max_retries;
+        match attempt(dt) {
+            Err(Unsolved::NoElements) => {
+                return Err(Error::Mesh {
+                    step: state.step + 1,
+                    message: "the mesh has no elements".into(),
+                })
+            }
+            Err(Unsolved::Failed(source)) if !can_retry => {
+                return Err(Error::Solve {
+                    step: state.step + 1,
+                    time: state.time,
+                    source,
+                })
+            }
+            Err(Unsolved::Failed(_)) => {}
+            Ok((value, fields)) => {
+                if scene.mode == Mode::QuasiStatic
+                    || max_crossing(state, mesh, &fields, dt) <= scene.time.max_crossing
+                    || !can_retry
+                {
+                    return Ok(Accepted {
+                        value,
+                        fields,
+                        dt,
+                        retries,
+                    });
+                }
+            }
+        }
+        retries += 1;
+        dt *= 0.5;
+    }
+}
+
+/// Largest move of a meshed particle in one step, in units of its nominal
+/// spacing.
+fn max_crossing(state: &State, mesh: &Mesh, res: &StepResult, dt: f64) -> f64 {
+    mesh.triangles
+        .iter()
+        .flatten()
+        .map(|&id| {
+            let v = res.velocity[id as usize];
+            dt * v[0].hypot(v[1]) / state.spacing[id as usize]
+        })
+        .fold(0.0, f64::max)
+}

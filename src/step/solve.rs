@@ -1,0 +1,61 @@
+//! The solve phase: rank 0 solves the gathered conic program; every rank
+//! learns whether it succeeded.
+
+use super::remesh::Mesh;
+use super::Context;
+use crate::parallel;
+use crate::program::ConicProgram;
+use crate::solve::{solve, Solution, SolveError};
+
+/// Why a step's program could not be solved.
+#[derive(Debug, Clone)]
+pub enum Unsolved {
+    /// The mesh has no elements: there is nothing to solve.
+    NoElements,
+    /// The solver failed (on every rank: rank 0's error, or its message).
+    Failed(SolveError),
+}
+
+/// What rank 0 tells every rank after a solve.
+#[derive(serde::Serialize, serde::Deserialize)]
+enum Status {
+    Solved,
+    NoElements,
+    Failed(String),
+}
+
+/// Solves `program` on rank 0 (`Some` solution there, `None` on the other
+/// ranks); the outcome is broadcast so that every rank takes the same
+/// decision.
+///
+/// # Errors
+/// [`Unsolved`] on every rank when the mesh is empty or the solver failed.
+pub fn solve_on_root(
+    ctx: &Context,
+    mesh: &Mesh,
+    program: &ConicProgram,
+) -> Result<Option<Solution>, Unsolved> {
+    let mut result = None;
+    let status = ctx.comm.is_root().then(|| {
+        if mesh.elements.is_empty() {
+            return Status::NoElements;
+        }
+        match solve(program, &ctx.scene.solver) {
+            Ok(sol) => {
+                result = Some(Ok(sol));
+                Status::Solved
+            }
+            Err(e) => {
+                let text = e.to_string();
+                result = Some(Err(e));
+                Status::Failed(text)
+            }
+        }
+    });
+    match (parallel::broadcast(ctx.comm, status), result) {
+        (Status::Solved, sol) => Ok(sol.and_then(Result::ok)),
+        (Status::NoElements, _) => Err(Unsolved::NoElements),
+        (Status::Failed(_), Some(Err(e))) => Err(Unsolved::Failed(e)),
+        (Status::Failed(text), _) => Err(Unsolved::Failed(SolveError::OnRoot(text))),
+    }
+}

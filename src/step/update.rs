@@ -1,0 +1,87 @@
+//! The update phase: particles and rigid bodies advance by one step with
+//! the solved velocities.
+
+use super::{Context, Solved};
+use crate::config::{Interface, Mode};
+use crate::rigid::Rigid;
+use crate::state::State;
+
+/// Advances particles and rigid bodies by one step with the solved
+/// velocities, accumulates the particles' plastic strain and carries the
+/// lagged pressure (and, for `mesh.alpha_keep`, the triangles) to the next
+/// step.
+///
+/// Particles in no element move ballistically (`v += Δt g` in dynamic mode).
+pub fn update(ctx: &Context, state: &mut State, solved: &Solved) {
+    let scene = ctx.scene;
+    let (res, dt) = (&solved.fields, solved.dt);
+    let mut meshed = vec![false; state.particles.len()];
+    for t in &solved.mesh.triangles {
+        for &id in t {
+            meshed[id as usize] = true;
+        }
+    }
+    let p = &mut state.particles;
+    for i in 0..p.len() {
+        let mut v = res.velocity[i];
+        if !meshed[i] && scene.mode == Mode::Dynamic {
+            v = [v[0] + dt * scene.gravity[0], v[1] + dt * scene.gravity[1]];
+        }
+        let mut x = [p.pos[i][0] + dt * v[0], p.pos[i][1] + dt * v[1]];
+        if !meshed[i] {
+            // A free particle does not pass into a rigid body: it lands on
+            // its surface and loses its inward normal velocity.
+            for r in &state.rigid {
+                let pr = r.shape.project(x);
+                if pr.distance < 0.0 {
+                    x = pr.closest;
+                    v = land(v, r, pr.normal);
+                }
+            }
+        }
+        p.vel[i] = v;
+        p.pos[i] = x;
+    }
+    for (r, b) in state.rigid.iter_mut().zip(&res.bodies) {
+        if r.is_free() {
+            r.advance_free(dt, b.velocity, b.omega);
+        } else {
+            r.advance(dt);
+        }
+        r.set_time(state.time + dt, scene.time.dt);
+    }
+    state.pressure.clone_from(&res.pressure);
+    state.plastic_strain.resize(state.particles.len(), 0.0);
+    for (g, r) in state
+        .plastic_strain
+        .iter_mut()
+        .zip(&res.particle_strain_rate)
+    {
+        *g += dt * (r[0] - r[1]).hypot(2.0 * r[2]);
+    }
+    if scene.mesh.alpha_keep() > scene.mesh.alpha {
+        state.mesh.clone_from(&solved.mesh.triangles);
+    }
+    state.time += dt;
+    state.step += 1;
+}
+
+/// Velocity of a free particle that lands on a rigid body with outward
+/// normal `n`: the inward normal relative velocity is removed and the
+/// tangential one reduced by the interface's friction impulse (Coulomb:
+/// by at most `μ·|Δv_n|`; rough: to zero; smooth: unchanged).
+fn land(v: [f64; 2], r: &Rigid, n: [f64; 2]) -> [f64; 2] {
+    let rel = [v[0] - r.velocity[0], v[1] - r.velocity[1]];
+    let vn = rel[0] * n[0] + rel[1] * n[1];
+    if vn >= 0.0 {
+        return v;
+    }
+    let t = [-n[1], n[0]];
+    let vt = rel[0] * t[0] + rel[1] * t[1];
+    let vt = match r.interface {
+        Interface::Smooth | Interface::Adhesion(_) => vt,
+        Interface::Rough => 0.0,
+        Interface::Friction(mu) => vt.signum() * (vt.abs() - mu * (-vn)).max(0.0),
+    };
+    [r.velocity[0] + vt * t[0], r.velocity[1] + vt * t[1]]
+}
