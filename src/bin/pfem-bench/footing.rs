@@ -1,0 +1,212 @@
+//! `pfem-bench footing`.
+
+use crate::common::{create_dir, run_scene, write_file};
+use crate::table::Markdown;
+use pfem::config::{ElementKind, Refinement, Scene};
+use pfem::output::{line_chart, Series2};
+use std::path::{Path, PathBuf};
+
+/// Tresca strip footing: N_c error against wall time.
+///
+/// Error of the Tresca footing's N_c against 2 + π versus wall time, for T3
+/// and T6 elements on uniform and graded clouds at several resolutions.
+/// Prints the table; writes OUT/footing_tresca.csv and
+/// OUT/footing_tresca.png.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Base scene.
+    #[arg(long, default_value = "configs/footing_tresca.toml")]
+    scene: PathBuf,
+    /// Include the largest resolutions (slow): uniform h = 0.035, graded
+    /// h_fine = 0.01.
+    #[arg(long)]
+    full: bool,
+}
+
+struct Case {
+    element: ElementKind,
+    graded: bool,
+    spacing: f64,
+    fine: f64,
+}
+
+fn cases(full: bool) -> Vec<Case> {
+    let mut cases = Vec::new();
+    for element in [ElementKind::T3, ElementKind::T6] {
+        let uniform: &[f64] = if full {
+            &[0.2, 0.1, 0.05, 0.035]
+        } else {
+            &[0.2, 0.1, 0.05]
+        };
+        for &h in uniform {
+            cases.push(Case {
+                element,
+                graded: false,
+                spacing: h,
+                fine: h,
+            });
+        }
+        let graded: &[(f64, f64)] = if full {
+            &[(0.5, 0.08), (0.25, 0.04), (0.25, 0.02), (0.25, 0.01)]
+        } else {
+            &[(0.5, 0.08), (0.25, 0.04), (0.25, 0.02)]
+        };
+        for &(h, f) in graded {
+            cases.push(Case {
+                element,
+                graded: true,
+                spacing: h,
+                fine: f,
+            });
+        }
+    }
+    cases
+}
+
+pub fn run(args: &Args, out: &Path) -> Result<(), pfem::Error> {
+    let base = Scene::load(&args.scene)?;
+    let exact = 2.0 + std::f64::consts::PI;
+    let cases = cases(args.full);
+    create_dir(out)?;
+    let mut table = Markdown::new(&[
+        "element",
+        "cloud",
+        "h",
+        "h_fine",
+        "particles",
+        "elements",
+        "unknowns",
+        "N_c",
+        "error %",
+        "wall s",
+    ]);
+    let mut csv = csv::Writer::from_writer(Vec::new());
+    csv.write_record([
+        "element",
+        "cloud",
+        "h",
+        "h_fine",
+        "particles",
+        "elements",
+        "unknowns",
+        "nc",
+        "error",
+        "wall_s",
+        "status",
+    ])
+    .expect(IN_MEMORY);
+    let mut series: Vec<Series2> = Vec::new();
+    for c in &cases {
+        let mut s = base.clone();
+        s.mesh.element = c.element;
+        s.output.vtk = false;
+        s.bodies[0].spacing = c.spacing;
+        if c.graded {
+            for z in &mut s.bodies[0].refine {
+                z.spacing = c.fine;
+            }
+        } else {
+            s.bodies[0].refine = Vec::<Refinement>::new();
+        }
+        let (result, wall) = run_scene(out, &s, &args.scene);
+        let el = format!("{:?}", c.element);
+        let cloud = if c.graded { "graded" } else { "uniform" };
+        let (h, fine) = (c.spacing.to_string(), c.fine.to_string());
+        match result {
+            Ok(sum) => {
+                let nc = sum.bearing_capacity_factor();
+                let err = (nc - exact) / exact;
+                let (particles, elements, unknowns) = (
+                    sum.particles().to_string(),
+                    sum.elements().to_string(),
+                    sum.unknowns().to_string(),
+                );
+                table.row(&[
+                    el.clone(),
+                    cloud.into(),
+                    h.clone(),
+                    fine.clone(),
+                    particles.clone(),
+                    elements.clone(),
+                    unknowns.clone(),
+                    format!("{nc:.4}"),
+                    format!("{:+.2}", 100.0 * err),
+                    format!("{wall:.2}"),
+                ]);
+                csv.write_record([
+                    &el,
+                    cloud,
+                    &h,
+                    &fine,
+                    &particles,
+                    &elements,
+                    &unknowns,
+                    &nc.to_string(),
+                    &err.to_string(),
+                    &wall.to_string(),
+                    "solved",
+                ])
+                .expect(IN_MEMORY);
+                let name = format!("{el} {cloud}");
+                match series.iter_mut().find(|s| s.name == name) {
+                    Some(s) => s.points.push((wall, 100.0 * err.abs())),
+                    None => series.push(Series2 {
+                        name,
+                        points: vec![(wall, 100.0 * err.abs())],
+                    }),
+                }
+            }
+            Err(e) => {
+                // One line, no commas: the status column as it always read.
+                let msg = e.to_string().replace(['\n', ','], " ");
+                let dash = "–".to_string();
+                table.row(&[
+                    el.clone(),
+                    cloud.into(),
+                    h.clone(),
+                    fine.clone(),
+                    dash.clone(),
+                    dash.clone(),
+                    dash.clone(),
+                    "locked".into(),
+                    dash,
+                    format!("{wall:.2}"),
+                ]);
+                csv.write_record([
+                    &el,
+                    cloud,
+                    &h,
+                    &fine,
+                    "",
+                    "",
+                    "",
+                    "",
+                    "",
+                    &wall.to_string(),
+                    &msg,
+                ])
+                .expect(IN_MEMORY);
+            }
+        }
+        eprint!(".");
+    }
+    eprintln!();
+    println!("{table}");
+    let csv_path = out.join("footing_tresca.csv");
+    write_file(&csv_path, csv.into_inner().expect(IN_MEMORY))?;
+    let png = out.join("footing_tresca.png");
+    line_chart(
+        &png,
+        "Tresca strip footing: |N_c error| against wall time",
+        "wall time per run [s]",
+        "|N_c − (2+π)| / (2+π) [%]",
+        &series,
+        true,
+        true,
+    )?;
+    println!("wrote {} and {}", csv_path.display(), png.display());
+    Ok(())
+}
+
+/// The CSV is built in memory and written once all runs are done.
+const IN_MEMORY: &str = "a CSV record writes to memory";
