@@ -145,8 +145,46 @@ fn earlier_records(out: &Path, steps: usize) -> Result<Vec<StepRecord>, Error> {
     Ok(h.records)
 }
 
-/// timings.json: wall-clock figures, which vary run to run, kept apart from
-/// summary.json.
+/// One rank's seconds per phase over a run.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RankTimings {
+    /// The rank.
+    pub rank: usize,
+    /// Partition, Delaunay, alpha shape, elements.
+    pub seconds_mesh: f64,
+    /// Assembly and gather.
+    pub seconds_assemble: f64,
+    /// Solve and recovery on rank 0, waiting for them elsewhere.
+    pub seconds_solve_or_wait: f64,
+    /// VTK and CSV.
+    pub seconds_output: f64,
+}
+
+/// timings.json: the wall-clock figures of a run, which vary run to run
+/// and so are kept apart from summary.json.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RunTimings {
+    /// The scene file run.
+    pub scene_file: String,
+    /// kd parts.
+    pub parts: usize,
+    /// MPI ranks.
+    pub ranks: usize,
+    /// Wall seconds of the whole run.
+    pub wall_seconds: f64,
+    /// Rank 0's seconds per phase.
+    pub seconds_mesh: f64,
+    /// Rank 0's assembly seconds.
+    pub seconds_assemble: f64,
+    /// Rank 0's solve seconds.
+    pub seconds_solve: f64,
+    /// Rank 0's output seconds.
+    pub seconds_output: f64,
+    /// Every rank's seconds.
+    pub per_rank: Vec<RankTimings>,
+}
+
+/// Writes timings.json.
 fn write_timings(
     opts: &RunOptions,
     scene_path: &Path,
@@ -155,30 +193,28 @@ fn write_timings(
     total: &Timings,
     per_rank: &[[f64; 4]],
 ) -> Result<(), Error> {
-    let ranks: Vec<_> = per_rank
-        .iter()
-        .enumerate()
-        .map(|(r, t)| {
-            serde_json::json!({
-                "rank": r,
-                "seconds_mesh": t[0],
-                "seconds_assemble": t[1],
-                "seconds_solve_or_wait": t[2],
-                "seconds_output": t[3],
+    let t = RunTimings {
+        scene_file: scene_path.display().to_string(),
+        parts: opts.parts,
+        ranks: comm.size(),
+        wall_seconds: wall.elapsed().as_secs_f64(),
+        seconds_mesh: total.mesh,
+        seconds_assemble: total.assemble,
+        seconds_solve: total.solve,
+        seconds_output: total.output,
+        per_rank: per_rank
+            .iter()
+            .enumerate()
+            .map(|(rank, t)| RankTimings {
+                rank,
+                seconds_mesh: t[0],
+                seconds_assemble: t[1],
+                seconds_solve_or_wait: t[2],
+                seconds_output: t[3],
             })
-        })
-        .collect();
-    let t = serde_json::json!({
-        "scene_file": scene_path.display().to_string(),
-        "parts": opts.parts,
-        "ranks": comm.size(),
-        "wall_seconds": wall.elapsed().as_secs_f64(),
-        "seconds_mesh": total.mesh,
-        "seconds_assemble": total.assemble,
-        "seconds_solve": total.solve,
-        "seconds_output": total.output,
-        "per_rank": ranks,
-    });
-    write_json_atomic(&opts.out.join("timings.json"), &t)?;
+            .collect(),
+    };
+    let value = serde_json::to_value(&t).expect("timings serialise");
+    write_json_atomic(&opts.out.join("timings.json"), &value)?;
     Ok(())
 }
