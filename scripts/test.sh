@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
-# Sets up a fresh machine (OpenMPI included) and runs the whole test suite
-# (unit, integration, validation) in release mode: first everything built
-# without MPI, then the two-rank tests with the `mpi` feature
-# (`mpirun -n 2` against one process; tests/mpi_ranks.rs).
+# Sets up a fresh machine (OpenMPI included), checks formatting, lints with
+# clippy (warnings are errors), checks that no two modules import each other,
+# and runs the whole test suite (unit, integration, validation) in release
+# mode: first everything built without MPI, then the two-rank tests with the
+# `mpi` feature (`mpirun -n 2` against one process; tests/mpi_ranks.rs).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PFEM_MPI=1 scripts/setup.sh
+cargo fmt --all -- --check
+cargo clippy --release --workspace --all-targets -- -D warnings
+python3 scripts/module_graph.py >/dev/null
 cargo build --release --workspace --all-targets
 cargo test --release --workspace
 cargo test --release --features mpi --test mpi_ranks

@@ -1,12 +1,9 @@
 //! # pfem
 //!
 //! Particle Finite Element Method for large-deformation geomechanics with
-//! rigid-plastic materials. See `README.md` and the design notes.
-
-// Errors are the cold path: a scene error carries the file, key, line,
-// snippet and fix so it can be printed as it is; boxing it would buy
-// nothing measurable. Numerical loops index several arrays in lockstep.
-#![allow(clippy::result_large_err, clippy::needless_range_loop)]
+//! rigid-plastic materials. See `README.md`; the design the code relies
+//! on (the step's data flow, the conic program and its signs, elements,
+//! cones, the alpha shape, the decomposition) is `docs/design.md`.
 
 pub mod config;
 pub use pfem_kernels as kernels;

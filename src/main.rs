@@ -2,7 +2,6 @@
 //! calls the driver; exit code 2 for bad input, 1 for a failed run.
 
 // Errors are the cold path (see the library crate).
-#![allow(clippy::result_large_err)]
 
 use clap::{Parser, Subcommand};
 use pfem::config::Scene;

@@ -29,7 +29,6 @@
 //!   φ = 0), [`DruckerPrager`] (2-D plane strain and 3-D); dual map
 //!   [`stress_from_multipliers`].
 //! - Contact cones: [`ContactCone`], [`contact_rows`], [`contact_force`].
-#![warn(missing_docs)]
 // Tests transcribe index formulas (Σ_j ∂N_a/∂ξ_j …) directly.
 #![cfg_attr(test, allow(clippy::needless_range_loop))]
 

@@ -103,7 +103,7 @@ impl<'a> Recorder<'a> {
         }) && state.rigid.iter().all(|b| b.still_from(state.time));
         let last_step = step == scene.time.steps || self.at_rest;
         let t_output = Instant::now();
-        if scene.output.vtk && (step % scene.output.every == 0 || last_step) {
+        if scene.output.vtk && (step.is_multiple_of(scene.output.every) || last_step) {
             self.write_frame(step, state, solved)?;
         }
         let mut timings = solved.timings;
@@ -188,7 +188,7 @@ impl<'a> Recorder<'a> {
     pub fn checkpoint(&mut self, state: &State, last_step: bool) -> Result<(), Error> {
         self.bar.inc(1);
         let every = self.ctx.scene.output.checkpoint_every;
-        if self.ctx.comm.is_root() && every > 0 && state.step % every == 0 && !last_step {
+        if self.ctx.comm.is_root() && every > 0 && state.step.is_multiple_of(every) && !last_step {
             let ck = serde_json::to_value(Checkpoint {
                 state: state.clone(),
                 acc: self.acc.clone(),

@@ -46,6 +46,7 @@ impl Mpi {
             default(info);
             // SAFETY: MPI is initialised (an `Mpi` exists); MPI_Abort may be
             // called from any thread and does not return.
+            #[allow(unsafe_code)]
             unsafe {
                 mpi::ffi::MPI_Abort(mpi::ffi::RSMPI_COMM_WORLD, 101);
             }

@@ -4,7 +4,6 @@
 //! outputs, `table` the only writer of markdown tables.
 
 // Errors are the cold path (see the library crate).
-#![allow(clippy::result_large_err)]
 
 mod aspect;
 mod column;
