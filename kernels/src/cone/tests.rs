@@ -1,0 +1,543 @@
+//! Cone tests shared by every yield criterion: stress form against the
+//! yield function, dissipation form and closed form against sampled
+//! support values, and the dual map back to stresses.
+
+use super::*;
+use crate::dim::{D2, D3};
+use crate::testing::{assert_close, Lcg};
+use std::f64::consts::SQRT_2;
+
+/// `s = b − A σ`.
+fn slack(form: &StressForm, nsym: usize, sigma: &[f64]) -> Vec<f64> {
+    (0..form.b.len())
+        .map(|r| {
+            form.b[r]
+                - (0..nsym)
+                    .map(|c| form.a[r * nsym + c] * sigma[c])
+                    .sum::<f64>()
+        })
+        .collect()
+}
+
+/// Smallest margin over the cone blocks of `s`.
+fn min_margin(cones: &[ConeKind], s: &[f64]) -> f64 {
+    let mut off = 0;
+    let mut m = f64::INFINITY;
+    for k in cones {
+        m = m.min(k.margin(&s[off..]));
+        off += k.dim();
+    }
+    assert_eq!(off, s.len());
+    m
+}
+
+/// `λ*` with `F(center + λ* d) = 0` by bisection (`F(center) < 0`), or
+/// `None` if the ray stays inside the set.
+fn ray_to_surface<Dm: Dim, C: YieldCone<Dm>>(cone: &C, center: &[f64], d: &[f64]) -> Option<f64> {
+    let n = Dm::NSYM;
+    let f = |l: f64| {
+        let s: Vec<f64> = (0..n).map(|i| center[i] + l * d[i]).collect();
+        cone.yield_function(&s)
+    };
+    assert!(f(0.0) < 0.0);
+    let mut hi = 1.0;
+    while f(hi) <= 0.0 {
+        hi *= 2.0;
+        if hi > 1e6 {
+            return None;
+        }
+    }
+    let mut lo = 0.0;
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if f(mid) <= 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Some(lo)
+}
+
+/// Random stress points on the yield surface, reached along rays from the
+/// interior point `center`.
+fn surface_points<Dm: Dim, C: YieldCone<Dm>>(
+    cone: &C,
+    center: &[f64],
+    rng: &mut Lcg,
+    count: usize,
+) -> Vec<(Vec<f64>, Vec<f64>, f64)> {
+    let n = Dm::NSYM;
+    let mut out = Vec::new();
+    while out.len() < count {
+        let mut d = vec![0.0; n];
+        rng.fill(&mut d, -1.0, 1.0);
+        if let Some(l) = ray_to_surface::<Dm, C>(cone, center, &d) {
+            let s = (0..n).map(|i| center[i] + l * d[i]).collect();
+            out.push((s, d, l));
+        }
+    }
+    out
+}
+
+/// On / inside / outside the yield surface ⇒ `s = b − Aσ` on the boundary
+/// / in the interior / outside of `K`.
+fn check_stress_form<Dm: Dim, C: YieldCone<Dm>>(cone: &C, center: &[f64], seed: u64) {
+    let n = Dm::NSYM;
+    let form = cone.stress_form();
+    assert_eq!(form.a.len(), form.b.len() * n);
+    assert_eq!(
+        form.cones.iter().map(ConeKind::dim).sum::<usize>(),
+        form.b.len()
+    );
+    let mut rng = Lcg::new(seed);
+    for (sig, d, l) in surface_points::<Dm, C>(cone, center, &mut rng, 200) {
+        let scale = 1.0 + sig.iter().map(|v| v.abs()).fold(0.0, f64::max);
+        let on = min_margin(&form.cones, &slack(&form, n, &sig));
+        assert!(on.abs() < 1e-12 * scale, "on-surface margin {on:e}");
+        assert!(cone.yield_function(&sig).abs() < 1e-12 * scale);
+        for (f, inside) in [(0.5, true), (0.99, true), (1.01, false), (2.0, false)] {
+            let s: Vec<f64> = (0..n).map(|i| center[i] + f * l * d[i]).collect();
+            let m = min_margin(&form.cones, &slack(&form, n, &s));
+            assert_eq!(m > 0.0, inside, "factor {f}: margin {m:e}");
+            assert_eq!(cone.yield_function(&s) < 0.0, inside);
+        }
+    }
+}
+
+/// `G e + H u`.
+fn rows(form: &DissipationForm, nsym: usize, e: &[f64], u: &[f64]) -> Vec<f64> {
+    (0..form.rows())
+        .map(|r| {
+            (0..nsym).map(|c| form.g[r * nsym + c] * e[c]).sum::<f64>()
+                + (0..form.n_aux)
+                    .map(|j| form.h[r * form.n_aux + j] * u[j])
+                    .sum::<f64>()
+        })
+        .collect()
+}
+
+/// Dissipation checks at a strain rate `e` with known optimal auxiliaries
+/// `u` and maximising stress `sig_max`:
+/// - `G e + H u ∈ K` and `cᵀu = D(e)` (closed form);
+/// - `σ·e ≤ D(e)` for sampled σ on the surface; `sig_max` is on the
+///   surface and attains `D(e)`;
+/// - the dual `z` built from `sig_max` lies in `K*`, satisfies
+///   `Hᵀz = c`, is complementary, and [`stress_from_multipliers`] maps it
+///   back to `sig_max`.
+fn check_dissipation<Dm: Dim, C: YieldCone<Dm>>(
+    cone: &C,
+    center: &[f64],
+    e: &[f64],
+    u: &[f64],
+    sig_max: &[f64],
+    rng: &mut Lcg,
+) {
+    let n = Dm::NSYM;
+    let form = cone.dissipation_form();
+    let m = form.rows();
+    assert_eq!(form.g.len(), m * n);
+    assert_eq!(form.h.len(), m * form.n_aux);
+    let dis = cone.dissipation(e);
+    assert!(dis.is_finite());
+    let scale = 1.0 + dis.abs();
+    // primal optimum
+    let s = rows(&form, n, e, u);
+    assert!(min_margin(&form.cones, &s) > -1e-12 * scale);
+    let obj: f64 = form
+        .objective
+        .iter()
+        .zip(u)
+        .map(|(c, u)| c * u)
+        .sum::<f64>()
+        + form
+            .objective_e
+            .iter()
+            .zip(e)
+            .map(|(d, e)| d * e)
+            .sum::<f64>();
+    assert_close(obj, dis, 1e-12);
+    // support function
+    let dot = |a: &[f64]| a.iter().zip(e).map(|(x, y)| x * y).sum::<f64>();
+    for (sig, _, _) in surface_points::<Dm, C>(cone, center, rng, 100) {
+        assert!(dot(&sig) <= dis + 1e-12 * scale, "{} > {dis}", dot(&sig));
+    }
+    assert!(cone.yield_function(sig_max).abs() < 1e-12 * scale);
+    assert_close(dot(sig_max), dis, 1e-12);
+    // dual: σ = d − Gᵀz with mutually orthogonal G rows; the one row
+    // with G = 0 (the auxiliary's, if any) from stationarity Hᵀz = c.
+    assert!(form.n_aux <= 1);
+    let mut z = vec![0.0; m];
+    let mut free = None;
+    for r in 0..m {
+        let gr = &form.g[r * n..(r + 1) * n];
+        let gg: f64 = gr.iter().map(|v| v * v).sum();
+        if gg == 0.0 {
+            free = Some(r);
+        } else {
+            z[r] = gr
+                .iter()
+                .zip(sig_max)
+                .zip(&form.objective_e)
+                .map(|((a, b), d)| a * (d - b))
+                .sum::<f64>()
+                / gg;
+        }
+    }
+    if form.n_aux == 1 {
+        let f = free.expect("a row with no strain-rate part");
+        let rest: f64 = (0..m).filter(|&r| r != f).map(|r| form.h[r] * z[r]).sum();
+        z[f] = (form.objective[0] - rest) / form.h[f];
+        let hz: f64 = (0..m).map(|r| form.h[r] * z[r]).sum();
+        assert_close(hz, form.objective[0], 1e-12);
+    }
+    // z ∈ K* (the dual of a zero cone is free; SOC and R+ are self-dual)
+    let mut off = 0;
+    for k in &form.cones {
+        if !matches!(k, ConeKind::Zero(_)) {
+            assert!(k.margin(&z[off..]) > -1e-12 * scale);
+        }
+        off += k.dim();
+    }
+    let comp: f64 = z.iter().zip(&s).map(|(a, b)| a * b).sum();
+    assert!(comp.abs() < 1e-12 * scale, "zᵀs = {comp:e}");
+    let mut back = vec![0.0; n];
+    stress_from_multipliers::<Dm>(&form, &z, &mut back);
+    for (a, b) in back.iter().zip(sig_max) {
+        assert!((a - b).abs() < 1e-12 * scale);
+    }
+}
+
+/// Mandel identity `1` and deviatoric basis for `Dm`.
+fn identity_and_basis<Dm: Dim>() -> (Vec<f64>, Vec<f64>) {
+    let n = Dm::NSYM;
+    let mut one = vec![0.0; n];
+    one[..Dm::D].fill(1.0);
+    let mut p = vec![0.0; (n - 1) * n];
+    deviatoric_basis::<Dm>(&mut p);
+    (one, p)
+}
+
+/// Exercises `check_dissipation` for a cone `‖Pσ‖ ≤ r₀ − κ tr σ` with
+/// dissipation-form auxiliary `t = ev/(κ D)·scale_t` (κ > 0) or
+/// `‖Pe‖·scale_t` (κ = 0). Strain rates are drawn at the apex regime
+/// (`ev > κD‖Pe‖`) and on the boundary of the normal cone.
+fn check_deviatoric_cone<Dm: Dim, C: YieldCone<Dm>>(
+    cone: &C,
+    r0: f64,
+    kappa: f64,
+    scale_t: f64,
+    seed: u64,
+) {
+    let (n, d) = (Dm::NSYM, Dm::D as f64);
+    let (one, p) = identity_and_basis::<Dm>();
+    let center: Vec<f64> = one.iter().map(|v| -v).collect();
+    let mut rng = Lcg::new(seed);
+    for trial in 0..20 {
+        // deviatoric direction
+        let mut w = vec![0.0; n - 1];
+        rng.fill(&mut w, -1.0, 1.0);
+        let g: f64 = w.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let dev: Vec<f64> = (0..n)
+            .map(|c| (0..n - 1).map(|r| p[r * n + c] * w[r]).sum())
+            .collect();
+        let on_boundary = kappa == 0.0 || trial % 2 == 0;
+        let ev = if kappa == 0.0 {
+            0.0
+        } else if on_boundary {
+            kappa * d * g
+        } else {
+            kappa * d * g * rng.uniform(1.1, 3.0)
+        };
+        let e: Vec<f64> = (0..n).map(|c| dev[c] + ev / d * one[c]).collect();
+        let t = if kappa == 0.0 { g } else { ev / (kappa * d) };
+        let sig_max: Vec<f64> = if on_boundary {
+            let tr = if kappa == 0.0 {
+                rng.uniform(-3.0, 3.0)
+            } else {
+                r0 / kappa - rng.uniform(0.0, 3.0)
+            };
+            (0..n)
+                .map(|c| tr / d * one[c] + (r0 - kappa * tr) * dev[c] / g)
+                .collect()
+        } else {
+            (0..n).map(|c| r0 / (kappa * d) * one[c]).collect()
+        };
+        check_dissipation::<Dm, C>(cone, &center, &e, &[t * scale_t], &sig_max, &mut rng);
+        // a rate outside the normal cone's domain dissipates infinitely
+        let bad: Vec<f64> = (0..n)
+            .map(|c| dev[c] + (kappa * d * g * 0.9 - 0.1 * g) / d * one[c])
+            .collect();
+        assert_eq!(cone.dissipation(&bad), f64::INFINITY);
+    }
+}
+
+const C: f64 = 1.3;
+const PHI: f64 = 0.5;
+
+#[test]
+fn mohr_coulomb_stress_form() {
+    let center = [-1.0, -1.0, 0.0];
+    check_stress_form::<D2, _>(&MohrCoulomb::new(C, PHI), &center, 31);
+    check_stress_form::<D2, _>(&MohrCoulomb::tresca(C), &center, 32);
+}
+
+#[test]
+fn mohr_coulomb_dissipation() {
+    // ‖Pσ‖ = ‖(σx−σy, 2τ)‖/√2 ≤ √2 c cosφ − (sinφ/√2) tr σ; the form's
+    // auxiliary is t' = √2 t.
+    for (phi, seed) in [(PHI, 33), (0.0, 34), (1.2, 35)] {
+        let mc = MohrCoulomb::new(C, phi);
+        let r0 = SQRT_2 * C * phi.cos();
+        let kappa = phi.sin() / SQRT_2;
+        check_deviatoric_cone::<D2, _>(&mc, r0, kappa, SQRT_2, seed);
+    }
+}
+
+#[test]
+fn tresca_dissipation_closed_form() {
+    let t = MohrCoulomb::tresca(C);
+    let mut rng = Lcg::new(36);
+    for _ in 0..50 {
+        let (a, g) = (rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0));
+        // isochoric: ε̇x = a, ε̇y = −a, γ̇ = g (Mandel e₂ = γ̇/√2)
+        let e = [a, -a, g / SQRT_2];
+        assert_close(t.dissipation(&e), C * (2.0 * a).hypot(g), 1e-14);
+        let v = rng.uniform(0.01, 1.0);
+        assert_eq!(t.dissipation(&[a + v, -a, g / SQRT_2]), f64::INFINITY);
+        assert_eq!(t.dissipation(&[a - v, -a, g / SQRT_2]), f64::INFINITY);
+    }
+}
+
+#[test]
+fn mohr_coulomb_apex_dissipation_is_c_cot_phi_ev() {
+    let mc = MohrCoulomb::new(C, PHI);
+    let e = [0.7, 0.4, 0.05];
+    assert_close(mc.dissipation(&e), C / PHI.tan() * 1.1, 1e-14);
+}
+
+#[test]
+fn tresca_cutoff_stress_form() {
+    for (k, pt, seed) in [(C, 0.0, 51), (C, 0.8, 52), (0.0, 0.0, 53)] {
+        // centre strictly inside: below the cut-off; with k = 0 the
+        // cylinder has no interior, so only k > 0 is sampled
+        if k > 0.0 {
+            check_stress_form::<D2, _>(&TrescaCutoff::new(k, pt), &[pt - 1.0, pt - 1.0, 0.0], seed);
+        }
+    }
+}
+
+#[test]
+fn tresca_cutoff_dissipation() {
+    // D(e) = k‖(ε̇x − ε̇y, γ̇)‖ + p_t ε̇v for ε̇v ≥ 0. Isochoric rates are
+    // attained at any mean stress below the cut-off; opening rates only
+    // at the corner where the cylinder meets the cut-off.
+    let mut rng = Lcg::new(54);
+    for pt in [0.0, 0.8] {
+        let cone = TrescaCutoff::new(C, pt);
+        let center = [pt - 1.0, pt - 1.0, 0.0];
+        for trial in 0..20 {
+            let (a, gm) = (rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0));
+            let ev = if trial % 2 == 0 {
+                0.0
+            } else {
+                rng.uniform(0.1, 2.0)
+            };
+            let e = [0.5 * (ev + a), 0.5 * (ev - a), gm / SQRT_2];
+            let g = a.hypot(gm);
+            let pm = if ev == 0.0 {
+                pt - rng.uniform(0.0, 3.0)
+            } else {
+                pt
+            };
+            let sig = [pm + C * a / g, pm - C * a / g, SQRT_2 * C * gm / g];
+            check_dissipation::<D2, _>(&cone, &center, &e, &[g], &sig, &mut rng);
+            assert_close(cone.dissipation(&e), C * g + pt * ev, 1e-14);
+            // compaction is not admitted
+            let shut = [e[0] - 0.5 * ev - 0.3, e[1] - 0.5 * ev - 0.3, e[2]];
+            assert_eq!(cone.dissipation(&shut), f64::INFINITY);
+        }
+    }
+}
+
+#[test]
+fn tresca_cutoff_matches_tresca_below_the_cut_off() {
+    // Same shear rows as Tresca; only the volumetric row's cone differs.
+    let t = MohrCoulomb::tresca(C).dissipation_form();
+    let c = TrescaCutoff::new(C, 0.0).dissipation_form();
+    assert_eq!((t.g, t.h, t.objective), (c.g, c.h, c.objective));
+    assert_eq!(t.cones[1], c.cones[1]);
+    assert_eq!(c.cones[0], ConeKind::Nonnegative(1));
+    let e = [0.3, -0.3, 0.2];
+    assert_close(
+        TrescaCutoff::new(C, 0.0).dissipation(&e),
+        MohrCoulomb::tresca(C).dissipation(&e),
+        1e-15,
+    );
+}
+
+#[test]
+fn drucker_prager_stress_form() {
+    let dp = DruckerPrager::new(0.2, 1.1);
+    check_stress_form::<D2, _>(&dp, &[-1.0, -1.0, 0.0], 41);
+    check_stress_form::<D3, _>(&dp, &[-1.0, -1.0, -1.0, 0.0, 0.0, 0.0], 42);
+    let vm = DruckerPrager::new(0.0, 1.1);
+    check_stress_form::<D3, _>(&vm, &[-1.0, -1.0, -1.0, 0.0, 0.0, 0.0], 43);
+    assert_eq!(
+        YieldCone::<D3>::stress_form(&dp).cones,
+        vec![ConeKind::SecondOrder(6)]
+    );
+    assert_eq!(
+        YieldCone::<D2>::stress_form(&dp).cones,
+        vec![ConeKind::SecondOrder(3)]
+    );
+}
+
+#[test]
+fn drucker_prager_dissipation() {
+    for (alpha, seed) in [(0.2, 44), (0.0, 45), (0.5, 46)] {
+        let dp = DruckerPrager::new(alpha, 1.1);
+        let k = dp.k;
+        check_deviatoric_cone::<D3, _>(&dp, SQRT_2 * k, SQRT_2 * alpha, 1.0, seed);
+        let q = (1.0 - 3.0 * alpha * alpha).sqrt();
+        check_deviatoric_cone::<D2, _>(
+            &dp,
+            SQRT_2 * k / q,
+            3.0 * alpha / (SQRT_2 * q),
+            1.0,
+            seed + 10,
+        );
+        // apex regime closed form D = k ε̇v/(3α) in both dimensions
+        if alpha > 0.0 {
+            assert_close(
+                YieldCone::<D2>::dissipation(&dp, &[0.6, 0.5, 0.01]),
+                k * 1.1 / (3.0 * alpha),
+                1e-14,
+            );
+            let e3 = [0.6, 0.5, 0.4, 0.01, -0.02, 0.01];
+            assert_close(
+                YieldCone::<D3>::dissipation(&dp, &e3),
+                k * 1.5 / (3.0 * alpha),
+                1e-14,
+            );
+        }
+    }
+}
+
+#[test]
+fn drucker_prager_3d_yield_function_is_sqrt_j2_plus_alpha_i1_minus_k() {
+    let dp = DruckerPrager::new(0.25, 0.9);
+    let mut rng = Lcg::new(47);
+    for _ in 0..50 {
+        let mut s = [0.0; 6];
+        rng.fill(&mut s, -2.0, 2.0);
+        let i1 = s[0] + s[1] + s[2];
+        let m = i1 / 3.0;
+        // J₂ = ½ dev:dev, Mandel shear components already carry √2
+        let j2 = 0.5
+            * ((s[0] - m).powi(2)
+                + (s[1] - m).powi(2)
+                + (s[2] - m).powi(2)
+                + s[3] * s[3]
+                + s[4] * s[4]
+                + s[5] * s[5]);
+        assert_close(
+            YieldCone::<D3>::yield_function(&dp, &s),
+            j2.sqrt() + 0.25 * i1 - 0.9,
+            1e-14,
+        );
+    }
+}
+
+#[test]
+fn drucker_prager_plane_strain_match_is_mohr_coulomb() {
+    for phi in [0.0, 0.3, PHI, 1.0] {
+        let dp = DruckerPrager::plane_strain_match(C, phi);
+        let mc = MohrCoulomb::new(C, phi);
+        let (fd, fm) = (YieldCone::<D2>::stress_form(&dp), mc.stress_form());
+        for (a, b) in fd.a.iter().zip(&fm.a) {
+            assert!((a - b / SQRT_2).abs() < 1e-14);
+        }
+        for (a, b) in fd.b.iter().zip(&fm.b) {
+            assert!((a - b / SQRT_2).abs() < 1e-14);
+        }
+        let q = (1.0 - 3.0 * dp.alpha * dp.alpha).sqrt();
+        let mut rng = Lcg::new(48);
+        for _ in 0..50 {
+            let mut s = [0.0; 3];
+            rng.fill(&mut s, -3.0, 3.0);
+            let (a, b) = (
+                YieldCone::<D2>::yield_function(&dp, &s),
+                mc.yield_function(&s),
+            );
+            assert_close(a, 0.5 * q * b, 1e-14);
+            let mut e = [0.0; 3];
+            rng.fill(&mut e, -1.0, 1.0);
+            e[0] += 2.0; // mostly dilatant
+            let (dd, dm) = (YieldCone::<D2>::dissipation(&dp, &e), mc.dissipation(&e));
+            assert!(
+                dd == dm || (dd - dm).abs() < 1e-13 * dm.abs(),
+                "{dd} vs {dm}"
+            );
+        }
+    }
+}
+
+#[test]
+fn drucker_prager_plane_strain_is_the_projection_of_3d() {
+    let dp = DruckerPrager::new(0.3, 1.2);
+    let q = (1.0 - 3.0 * 0.09_f64).sqrt();
+    let mut rng = Lcg::new(49);
+    for _ in 0..50 {
+        let mut s = [0.0; 3];
+        rng.fill(&mut s, -3.0, 3.0);
+        let f2 = YieldCone::<D2>::yield_function(&dp, &s);
+        let p = 0.5 * (s[0] + s[1]);
+        let r = (0.25 * (s[0] - s[1]).powi(2) + 0.5 * s[2] * s[2]).sqrt();
+        let sz_opt = p - 3.0 * 0.3 * r / q;
+        let f3 = |sz: f64| YieldCone::<D3>::yield_function(&dp, &[s[0], s[1], sz, 0.0, 0.0, s[2]]);
+        assert_close(f3(sz_opt), f2, 1e-13);
+        assert!(f3(sz_opt + 0.1) > f2 && f3(sz_opt - 0.1) > f2);
+        // plane-strain rates dissipate the same in 2-D and 3-D
+        let mut e = [0.0; 3];
+        rng.fill(&mut e, -1.0, 1.0);
+        e[0] += 2.5;
+        let d2 = YieldCone::<D2>::dissipation(&dp, &e);
+        let d3 = YieldCone::<D3>::dissipation(&dp, &[e[0], e[1], 0.0, 0.0, 0.0, e[2]]);
+        assert!(d2 == d3 || (d2 - d3).abs() < 1e-13 * d2, "{d2} vs {d3}");
+    }
+}
+
+#[test]
+fn deviatoric_basis_is_orthonormal_and_trace_free() {
+    fn check<Dm: Dim>() {
+        let (one, p) = identity_and_basis::<Dm>();
+        let n = Dm::NSYM;
+        for r in 0..n - 1 {
+            let row = &p[r * n..(r + 1) * n];
+            assert!(row.iter().zip(&one).map(|(a, b)| a * b).sum::<f64>().abs() < 1e-15);
+            for r2 in 0..n - 1 {
+                let d: f64 = row.iter().zip(&p[r2 * n..]).map(|(a, b)| a * b).sum();
+                assert!((d - if r == r2 { 1.0 } else { 0.0 }).abs() < 1e-15);
+            }
+        }
+    }
+    check::<D2>();
+    check::<D3>();
+}
+
+#[test]
+#[should_panic(expected = "alpha")]
+fn drucker_prager_rejects_alpha_beyond_one_over_sqrt3() {
+    DruckerPrager::new(0.6, 1.0);
+}
+
+#[test]
+fn cone_margins() {
+    assert_eq!(ConeKind::Nonnegative(2).margin(&[1.0, -0.5]), -0.5);
+    assert_eq!(ConeKind::SecondOrder(3).margin(&[5.0, 3.0, 4.0]), 0.0);
+    assert_eq!(ConeKind::Zero(2).margin(&[0.0, -2.0]), -2.0);
+}

@@ -1,0 +1,202 @@
+//! Tests of the shape queries.
+
+use super::*;
+
+fn rect() -> Shape {
+    Shape::Rectangle {
+        min: [-3.0, -3.0],
+        max: [3.0, 0.0],
+    }
+}
+
+/// An L-shaped polygon given clockwise.
+fn l_shape_cw() -> Shape {
+    Shape::Polygon {
+        points: vec![
+            [0.0, 0.0],
+            [0.0, 2.0],
+            [1.0, 2.0],
+            [1.0, 1.0],
+            [2.0, 1.0],
+            [2.0, 0.0],
+        ],
+    }
+}
+
+#[test]
+fn rectangle_vertices_are_ccw_from_min() {
+    assert_eq!(
+        rect().vertices(),
+        vec![[-3.0, -3.0], [3.0, -3.0], [3.0, 0.0], [-3.0, 0.0]]
+    );
+    assert_eq!(rect().area(), 18.0);
+    assert_eq!(rect().bbox(), ([-3.0, -3.0], [3.0, 0.0]));
+}
+
+#[test]
+fn clockwise_polygon_is_reversed_keeping_first_point() {
+    let v = l_shape_cw().vertices();
+    assert_eq!(v[0], [0.0, 0.0]);
+    assert_eq!(v[1], [2.0, 0.0]);
+    assert_eq!(v[5], [0.0, 2.0]);
+    assert!(signed_area(&v) > 0.0);
+    assert_eq!(l_shape_cw().area(), 3.0);
+}
+
+#[test]
+fn project_inside_rectangle_onto_nearest_edge() {
+    let pr = rect().project([1.0, -0.25]);
+    assert_eq!(pr.distance, -0.25);
+    assert_eq!(pr.closest, [1.0, 0.0]);
+    assert_eq!(pr.normal, [0.0, 1.0]);
+    assert!(!pr.at_vertex);
+}
+
+#[test]
+fn project_outside_rectangle_onto_edge() {
+    let pr = rect().project([4.0, -1.0]);
+    assert_eq!(pr.distance, 1.0);
+    assert_eq!(pr.closest, [3.0, -1.0]);
+    assert_eq!(pr.normal, [1.0, 0.0]);
+    assert!(!pr.at_vertex);
+}
+
+#[test]
+fn project_outside_corner_gives_direction_to_point() {
+    let pr = rect().project([6.0, 4.0]);
+    assert_eq!(pr.distance, 5.0);
+    assert_eq!(pr.closest, [3.0, 0.0]);
+    assert_eq!(pr.normal, [0.6, 0.8]);
+    assert!(pr.at_vertex);
+}
+
+#[test]
+fn project_at_corner_gives_bisector() {
+    let pr = rect().project([3.0, 0.0]);
+    assert_eq!(pr.distance, 0.0);
+    assert_eq!(pr.closest, [3.0, 0.0]);
+    let s = std::f64::consts::FRAC_1_SQRT_2;
+    assert!((pr.normal[0] - s).abs() < 1e-15 && (pr.normal[1] - s).abs() < 1e-15);
+    assert!(pr.at_vertex);
+}
+
+#[test]
+fn project_near_reflex_vertex_of_l_shape() {
+    let l = l_shape_cw();
+    // Inside, nearest to the reflex corner (1, 1).
+    let pr = l.project([0.75, 0.75]);
+    assert!((pr.distance + 0.125f64.sqrt()).abs() < 1e-15);
+    assert_eq!(pr.closest, [1.0, 1.0]);
+    assert!(pr.at_vertex);
+    // Outside, in the notch: the nearest point is on an edge.
+    let pr = l.project([1.5, 1.5]);
+    assert_eq!(pr.distance, 0.5);
+    assert_eq!(pr.closest, [1.5, 1.0]);
+    assert_eq!(pr.normal, [0.0, 1.0]);
+    assert!(!pr.at_vertex);
+    // Outside a convex corner: the normal points from the vertex to p.
+    let pr = l.project([2.5, 1.5]);
+    assert_eq!(pr.distance, 0.5f64.hypot(0.5));
+    assert_eq!(pr.closest, [2.0, 1.0]);
+    let s = std::f64::consts::FRAC_1_SQRT_2;
+    assert!((pr.normal[0] - s).abs() < 1e-15 && (pr.normal[1] - s).abs() < 1e-15);
+    assert!(pr.at_vertex);
+    assert!(l.contains([0.5, 1.5]) && !l.contains([1.5, 1.5]));
+}
+
+#[test]
+fn circle_projection_and_containment() {
+    let c = Shape::Circle {
+        center: [1.0, 2.0],
+        radius: 2.0,
+    };
+    let pr = c.project([4.0, 6.0]);
+    assert_eq!(pr.distance, 3.0);
+    assert_eq!(pr.normal, [0.6, 0.8]);
+    assert_eq!(pr.closest, [1.0 + 1.2, 2.0 + 1.6]);
+    assert!(!pr.at_vertex);
+    let pr = c.project([1.0, 2.0]);
+    assert_eq!(pr.distance, -2.0);
+    assert_eq!(pr.normal, [0.0, 1.0]);
+    assert!(c.contains([1.0, 4.0]) && !c.contains([1.0, 4.001]));
+    assert!(c.vertices().is_empty());
+    assert_eq!(c.bbox(), ([-1.0, 0.0], [3.0, 4.0]));
+    assert_eq!(c.area(), 4.0 * std::f64::consts::PI);
+    let o = c.outline(4);
+    assert_eq!(o.len(), 4);
+    assert_eq!(o[0], [3.0, 2.0]);
+    assert!((o[1][0] - 1.0).abs() < 1e-15 && o[1][1] == 4.0);
+}
+
+#[test]
+fn contains_boundary_and_translated() {
+    let r = rect();
+    assert!(r.contains([0.0, 0.0]));
+    assert!(r.contains([-3.0, -3.0]));
+    assert!(!r.contains([0.0, 1e-6]));
+    let t = r.translated([1.0, 2.0]);
+    assert_eq!(
+        t,
+        Shape::Rectangle {
+            min: [-2.0, -1.0],
+            max: [4.0, 2.0]
+        }
+    );
+}
+
+#[test]
+fn distances_between_shapes() {
+    let footing = Shape::Rectangle {
+        min: [-0.5, 0.0],
+        max: [0.5, 0.1],
+    };
+    assert_eq!(rect().distance_to(&footing), 0.0);
+    assert_eq!(rect().distance_to(&footing.translated([0.0, 0.5])), 0.5);
+    let c = Shape::Circle {
+        center: [0.0, 2.0],
+        radius: 1.0,
+    };
+    assert_eq!(rect().distance_to(&c), 1.0);
+    assert_eq!(c.distance_to(&rect()), 1.0);
+}
+
+#[test]
+fn degenerate_input_does_not_panic() {
+    let empty = Shape::Polygon { points: vec![] };
+    assert_eq!(empty.project([0.0, 0.0]).distance, f64::INFINITY);
+    assert!(!empty.contains([0.0, 0.0]));
+    assert_eq!(empty.area(), 0.0);
+    let dup = Shape::Polygon {
+        points: vec![[0.0, 0.0], [0.0, 0.0], [1.0, 0.0]],
+    };
+    let pr = dup.project([0.0, 1.0]);
+    assert!(pr.distance.is_finite());
+}
+
+#[test]
+fn segment_intersection_cases() {
+    assert!(segments_intersect(
+        [0.0, 0.0],
+        [1.0, 1.0],
+        [0.0, 1.0],
+        [1.0, 0.0]
+    ));
+    assert!(segments_intersect(
+        [0.0, 0.0],
+        [1.0, 0.0],
+        [1.0, 0.0],
+        [2.0, 0.0]
+    ));
+    assert!(!segments_intersect(
+        [0.0, 0.0],
+        [1.0, 0.0],
+        [1.5, 0.0],
+        [2.0, 0.0]
+    ));
+    assert!(!segments_intersect(
+        [0.0, 0.0],
+        [1.0, 0.0],
+        [0.0, 1.0],
+        [1.0, 1.0]
+    ));
+}
