@@ -602,6 +602,39 @@ fn parallel_pieces_and_pvtu() {
     assert!(text.contains("<Piece Source=\"piece_0.vtu\"/>"));
     assert!(text.contains("<Piece Source=\"piece_1.vtu\"/>"));
     assert!(text.contains("<PDataArray type=\"UInt8\" Name=\"vtkGhostType\""));
+    // Byte for byte the layout of the hand-written XML it replaced.
+    assert_eq!(
+        text,
+        "<?xml version=\"1.0\"?>\n\
+         <VTKFile type=\"PUnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\">\n  \
+         <PUnstructuredGrid GhostLevel=\"0\">\n    \
+         <PPointData>\n      \
+         <PDataArray type=\"Float64\" Name=\"id\" NumberOfComponents=\"1\"/>\n      \
+         <PDataArray type=\"UInt8\" Name=\"vtkGhostType\" NumberOfComponents=\"1\"/>\n    \
+         </PPointData>\n    \
+         <PCellData>\n    \
+         </PCellData>\n    \
+         <PPoints>\n      \
+         <PDataArray type=\"Float64\" NumberOfComponents=\"3\"/>\n    \
+         </PPoints>\n    \
+         <Piece Source=\"piece_0.vtu\"/>\n    \
+         <Piece Source=\"piece_1.vtu\"/>\n  \
+         </PUnstructuredGrid>\n\
+         </VTKFile>\n"
+    );
+    // Piece and field names are escaped as XML attribute values.
+    let odd = Field {
+        name: "a<b>",
+        components: 1,
+        data: &[],
+    };
+    write_pvtu(&dir.join("odd.pvtu"), &["x&y\".vtu".into()], &[odd], &[]).unwrap();
+    let odd = std::fs::read_to_string(dir.join("odd.pvtu")).unwrap();
+    assert!(
+        odd.contains("<Piece Source=\"x&amp;y&quot;.vtu\"/>"),
+        "{odd}"
+    );
+    assert!(odd.contains("Name=\"a&lt;b&gt;\""), "{odd}");
     assert!(write_pvtu(&dir.join("none.pvtu"), &[], &[], &[]).is_err());
     no_tmp_left(&dir);
     let has_vtk = Command::new("python3")

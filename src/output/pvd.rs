@@ -1,7 +1,8 @@
 //! ParaView `.pvd` collections: a time series of data files.
 
 use super::{write_bytes_atomic, OutputError};
-use std::fmt::Write as _;
+use quick_xml::events::{BytesDecl, Event};
+use quick_xml::Writer;
 use std::path::Path;
 
 /// A ParaView collection (`series.pvd`): one `(time, file, part)` entry per
@@ -38,31 +39,43 @@ impl Series {
 
     /// The collection as XML text. Times are formatted with Rust's `{}` for
     /// `f64`: shortest representation that round-trips, never exponent
-    /// notation, so the text is deterministic.
+    /// notation, so the text is deterministic. File names are escaped by
+    /// quick-xml (`&`, `<`, `>`, `"`, `'`).
     ///
     /// # Errors
     /// [`OutputError::InvalidData`] (naming `path`) for a non-finite time.
     pub fn to_xml(&self, path: &Path) -> Result<String, OutputError> {
-        let mut s = String::from(
-            "<?xml version=\"1.0\"?>\n\
-             <VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n  \
-             <Collection>\n",
-        );
-        for (time, file, part) in &self.entries {
-            if !time.is_finite() {
-                return Err(OutputError::invalid(
-                    path,
-                    format!("entry `{file}` has the non-finite time {time}"),
-                ));
-            }
-            let _ = writeln!(
-                s,
-                "    <DataSet timestep=\"{time}\" group=\"\" part=\"{part}\" file=\"{}\"/>",
-                xml_escape(file)
-            );
+        if let Some((time, file, _)) = self.entries.iter().find(|e| !e.0.is_finite()) {
+            return Err(OutputError::invalid(
+                path,
+                format!("entry `{file}` has the non-finite time {time}"),
+            ));
         }
-        s.push_str("  </Collection>\n</VTKFile>\n");
-        Ok(s)
+        xml_document(path, |w| {
+            w.create_element("VTKFile")
+                .with_attributes([
+                    ("type", "Collection"),
+                    ("version", "0.1"),
+                    ("byte_order", "LittleEndian"),
+                ])
+                .write_inner_content(|w| {
+                    w.create_element("Collection").write_inner_content(|w| {
+                        for (time, file, part) in &self.entries {
+                            w.create_element("DataSet")
+                                .with_attributes([
+                                    ("timestep", time.to_string().as_str()),
+                                    ("group", ""),
+                                    ("part", part.to_string().as_str()),
+                                    ("file", file.as_str()),
+                                ])
+                                .write_empty()?;
+                        }
+                        Ok::<_, quick_xml::Error>(())
+                    })?;
+                    Ok::<_, quick_xml::Error>(())
+                })?;
+            Ok(())
+        })
     }
 
     /// Writes the collection to `path`, atomically.
@@ -75,18 +88,25 @@ impl Series {
     }
 }
 
-/// Escapes the five XML special characters for use in an attribute value.
-fn xml_escape(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&apos;"),
-            c => out.push(c),
-        }
-    }
-    out
+/// An XML document laid out as VTK writes its own: the declaration
+/// `<?xml version="1.0"?>`, elements indented by two spaces, one per line,
+/// empty ones self-closed (`<a b="c"/>`), and a final newline. `body`
+/// writes the root element through quick-xml's [`Writer`], which escapes
+/// attribute values.
+///
+/// # Errors
+/// [`OutputError::InvalidData`] naming `path` if quick-xml fails (writing
+/// into memory, it has no I/O to fail on).
+pub(super) fn xml_document<F>(path: &Path, body: F) -> Result<String, OutputError>
+where
+    F: FnOnce(&mut Writer<Vec<u8>>) -> quick_xml::Result<()>,
+{
+    let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
+    let result = w
+        .write_event(Event::Decl(BytesDecl::new("1.0", None, None)))
+        .and_then(|()| body(&mut w));
+    result.map_err(|e| OutputError::invalid(path, format!("XML writer: {e}")))?;
+    let mut bytes = w.into_inner();
+    bytes.push(b'\n');
+    String::from_utf8(bytes).map_err(|e| OutputError::invalid(path, format!("XML writer: {e}")))
 }

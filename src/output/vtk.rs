@@ -5,7 +5,9 @@
 //! `Float64`, connectivity as `UInt64` with end offsets (no leading 0), and
 //! binary data inline in base64, optionally zlib-compressed.
 
+use super::pvd::xml_document;
 use super::{write_bytes_atomic, OutputError};
+use quick_xml::Writer;
 use std::path::Path;
 use vtkio::model::{
     Attribute, Attributes, ByteOrder, CellType, Cells, DataArray, DataSet, UnstructuredGridPiece,
@@ -132,8 +134,10 @@ pub fn write_polylines_vtu(
 /// files relative to `path`'s directory), each written by
 /// [`write_mesh_vtu`] with these point and cell fields.
 ///
-/// vtkio reads `.pvtu` files but cannot build one (its parallel types have
-/// private fields), so the few lines of XML are written here.
+/// vtkio reads `.pvtu` files but cannot build one (the fields of its
+/// `xml::PUnstructured`, `PAttributeData` and `PieceSource` are private and
+/// it has no constructor for them), so the XML is written here with
+/// quick-xml, laid out as vtkio and VTK lay out theirs.
 ///
 /// # Errors
 /// [`OutputError::InvalidData`] for no pieces, [`OutputError::Io`] when
@@ -144,46 +148,63 @@ pub fn write_pvtu(
     point_fields: &[Field],
     cell_fields: &[Field],
 ) -> Result<(), OutputError> {
-    use std::fmt::Write as _;
     if pieces.is_empty() {
         return Err(OutputError::invalid(
             path,
             "a .pvtu needs at least one piece",
         ));
     }
-    let arrays = |fields: &[Field]| {
-        let mut s = String::new();
+    /// `<PDataArray type=… Name=… NumberOfComponents=…/>` per field.
+    fn arrays<W: std::io::Write>(w: &mut Writer<W>, fields: &[Field]) -> quick_xml::Result<()> {
         for f in fields {
             let kind = if f.name == GHOST_TYPE {
                 "UInt8"
             } else {
                 "Float64"
             };
-            let _ = writeln!(
-                s,
-                "      <PDataArray type=\"{kind}\" Name=\"{}\" NumberOfComponents=\"{}\"/>",
-                f.name, f.components
-            );
+            w.create_element("PDataArray")
+                .with_attributes([
+                    ("type", kind),
+                    ("Name", f.name),
+                    ("NumberOfComponents", f.components.to_string().as_str()),
+                ])
+                .write_empty()?;
         }
-        s
-    };
-    let mut s = String::from(
-        "<?xml version=\"1.0\"?>\n\
-         <VTKFile type=\"PUnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\">\n  \
-         <PUnstructuredGrid GhostLevel=\"0\">\n    <PPointData>\n",
-    );
-    s.push_str(&arrays(point_fields));
-    s.push_str("    </PPointData>\n    <PCellData>\n");
-    s.push_str(&arrays(cell_fields));
-    s.push_str(
-        "    </PCellData>\n    <PPoints>\n      \
-         <PDataArray type=\"Float64\" NumberOfComponents=\"3\"/>\n    </PPoints>\n",
-    );
-    for piece in pieces {
-        let _ = writeln!(s, "    <Piece Source=\"{piece}\"/>");
+        Ok(())
     }
-    s.push_str("  </PUnstructuredGrid>\n</VTKFile>\n");
-    write_bytes_atomic(path, s.as_bytes())
+    let text = xml_document(path, |w| {
+        w.create_element("VTKFile")
+            .with_attributes([
+                ("type", "PUnstructuredGrid"),
+                ("version", "1.0"),
+                ("byte_order", "LittleEndian"),
+            ])
+            .write_inner_content(|w| {
+                w.create_element("PUnstructuredGrid")
+                    .with_attribute(("GhostLevel", "0"))
+                    .write_inner_content(|w| {
+                        w.create_element("PPointData")
+                            .write_inner_content(|w| arrays(w, point_fields))?;
+                        w.create_element("PCellData")
+                            .write_inner_content(|w| arrays(w, cell_fields))?;
+                        w.create_element("PPoints").write_inner_content(|w| {
+                            w.create_element("PDataArray")
+                                .with_attributes([("type", "Float64"), ("NumberOfComponents", "3")])
+                                .write_empty()?;
+                            Ok::<_, quick_xml::Error>(())
+                        })?;
+                        for piece in pieces {
+                            w.create_element("Piece")
+                                .with_attribute(("Source", piece.as_str()))
+                                .write_empty()?;
+                        }
+                        Ok::<_, quick_xml::Error>(())
+                    })?;
+                Ok::<_, quick_xml::Error>(())
+            })?;
+        Ok(())
+    })?;
+    write_bytes_atomic(path, text.as_bytes())
 }
 
 /// Cells in VTK XML form.
