@@ -256,6 +256,12 @@ fn rigid_outlines_are_polygons() {
         other => panic!("{other:?}"),
     }
     assert_eq!(array(&piece.data.cell, "force"), (2, force.to_vec()));
+    // Cell ids are VTK's signed Int64 (vtkio writes UInt64; meshio 5.3 fails
+    // on UInt64 polygon offsets): see `signed_ids` in src/output/vtk.rs.
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.contains("<DataArray type=\"Int64\" Name=\"connectivity\""));
+    assert!(text.contains("<DataArray type=\"Int64\" Name=\"offsets\""));
+    assert!(!text.contains("<DataArray type=\"UInt64\""), "{text}");
     check_with_python(&path, 7, 2, &["force"]);
 
     let bad = vec![vec![[0.0, 0.0], [1.0, 0.0], [0.0, 0.0]]];

@@ -251,6 +251,25 @@ fn write_grid(
     let point = attributes(path, point_fields, n_points, "points")?;
     let cell = attributes(path, cell_fields, grid.types.len(), "cells")?;
 
+    let vtk = model(points, grid, point, cell);
+    let (compressor, level) = if compress {
+        (Compressor::ZLib, ZLIB_LEVEL)
+    } else {
+        (Compressor::None, 0)
+    };
+    let vtk_err = |message: String| OutputError::Vtk {
+        path: path.to_path_buf(),
+        message,
+    };
+    let text = vtkio_xml(vtk, compressor, level).map_err(vtk_err)?;
+    let text = signed_ids(&text)
+        .ok_or_else(|| vtk_err("unexpected serialisation of the cell arrays".to_string()))?;
+    write_bytes_atomic(path, text.as_bytes())
+}
+
+/// vtkio's model of one unstructured-grid piece: `points` (z = 0), the
+/// cells of `grid`, and the point and cell arrays.
+fn model(points: &[[f64; 2]], grid: Grid, point: Vec<Attribute>, cell: Vec<Attribute>) -> Vtk {
     let coords: Vec<f64> = points.iter().flat_map(|p| [p[0], p[1], 0.0]).collect();
     let piece = UnstructuredGridPiece {
         points: coords.into(),
@@ -263,42 +282,46 @@ fn write_grid(
         },
         data: Attributes { point, cell },
     };
-    let vtk = Vtk {
+    Vtk {
         version: Version::new_xml(1, 0),
         title: String::new(),
         byte_order: ByteOrder::LittleEndian,
         data: DataSet::inline(piece),
         file_path: None,
-    };
-    let (compressor, level) = if compress {
-        (Compressor::ZLib, ZLIB_LEVEL)
-    } else {
-        (Compressor::None, 0)
-    };
-    let vtk_err = |e: &dyn std::fmt::Display| OutputError::Vtk {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    };
-    let file = vtk
-        .try_into_xml_format(compressor, level)
-        .map_err(|e| vtk_err(&e))?;
-    let mut bytes = Vec::new();
-    file.write(&mut bytes).map_err(|e| vtk_err(&e))?;
-    let text = String::from_utf8(bytes).map_err(|e| vtk_err(&e))?;
-    let text = signed_ids(&text).ok_or_else(|| OutputError::Vtk {
-        path: path.to_path_buf(),
-        message: "unexpected serialisation of the cell arrays".to_string(),
-    })?;
-    write_bytes_atomic(path, text.as_bytes())
+    }
 }
 
-/// Retypes the `connectivity` and `offsets` arrays from `UInt64` (all vtkio
-/// writes) to `Int64`, VTK's own id type.
+/// vtkio's XML text for `vtk`, as vtkio writes it.
+fn vtkio_xml(vtk: Vtk, compressor: Compressor, level: u32) -> Result<String, String> {
+    let file = vtk
+        .try_into_xml_format(compressor, level)
+        .map_err(|e| e.to_string())?;
+    let mut bytes = Vec::new();
+    file.write(&mut bytes).map_err(|e| e.to_string())?;
+    String::from_utf8(bytes).map_err(|e| e.to_string())
+}
+
+/// Retypes the `connectivity` and `offsets` arrays from `UInt64` to `Int64`,
+/// VTK's own id type, in vtkio's XML text.
 ///
-/// The bytes are unchanged, since every value is below 2⁶³ (they come from
-/// `u32` indices and counts). meshio 5.3 fails on `UInt64` offsets of
-/// polygon cells (it mixes them with `int64` and gets `float64`), and VTK's
-/// writer itself uses `Int64`, so this is the most widely read form.
+/// Why a text patch: vtkio 0.7 always writes these two arrays as `UInt64`.
+/// Its model → XML conversion (`xml::Cells::from_model_cells`) turns
+/// either form of `model::VertexNumbers` into `Vec<u64>` (`into_xml`), and
+/// the XML model it builds cannot be edited before writing (the fields of
+/// `xml::Cells` and of `xml::Unstructured` are private, with no accessors),
+/// so the type can only be changed in the serialised text.
+///
+/// Why `Int64`: meshio 5.3 (5.3.5 checked) fails to read `UInt64` offsets
+/// of polygon cells ("Cannot cast ufunc 'subtract' output from dtype
+/// ('float64') to dtype('<u8')": it mixes them with `int64` and gets
+/// `float64`) and reads `UInt64` triangle connectivity as `float64`; VTK's
+/// own writer uses `Int64`, so this is the most widely read form.
+///
+/// Only the two `type` attributes change: the data bytes (inline base64,
+/// raw or zlib) are the same for both types, since every value is below
+/// 2⁶³ (they come from `u32` indices and counts). `None` when vtkio's text
+/// does not hold exactly one `UInt64` array of each name (a vtkio change
+/// this function does not know), rather than write something unchecked.
 fn signed_ids(text: &str) -> Option<String> {
     let mut out = text.to_string();
     for name in ["connectivity", "offsets"] {
@@ -362,4 +385,76 @@ fn attributes(
         }));
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// vtkio's own text for two triangles, one per-point array.
+    fn raw(compress: bool) -> String {
+        let grid = Grid::uniform(vec![0, 1, 2, 1, 3, 2], 3, CellType::Triangle);
+        let points = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]];
+        let f = Field {
+            name: "v",
+            components: 1,
+            data: &[0.5, 1.5, 2.5, 3.5],
+        };
+        let point = attributes(Path::new("t.vtu"), &[f], 4, "points").unwrap();
+        let (c, level) = if compress {
+            (Compressor::ZLib, ZLIB_LEVEL)
+        } else {
+            (Compressor::None, 0)
+        };
+        vtkio_xml(model(&points, grid, point, Vec::new()), c, level).unwrap()
+    }
+
+    /// The reason `signed_ids` exists: vtkio writes the cell ids as UInt64.
+    /// If this fails after a vtkio upgrade, vtkio may write Int64 itself and
+    /// the text patch may be dropped (the .vtu bytes must stay the same).
+    #[test]
+    fn vtkio_writes_unsigned_cell_ids() {
+        for compress in [false, true] {
+            let text = raw(compress);
+            for name in ["connectivity", "offsets"] {
+                let tag = format!("<DataArray type=\"UInt64\" Name=\"{name}\"");
+                assert_eq!(text.matches(&tag).count(), 1, "{text}");
+            }
+            assert!(!text.contains("\"Int64\""), "{text}");
+        }
+    }
+
+    /// Only the two `type` attributes change; everything else, the data
+    /// included, is vtkio's text byte for byte.
+    #[test]
+    fn signed_ids_retypes_only_the_cell_id_arrays() {
+        for compress in [false, true] {
+            let text = raw(compress);
+            let out = signed_ids(&text).expect("vtkio's layout");
+            assert_eq!(out.len(), text.len() - 2);
+            assert_eq!(out.matches("type=\"Int64\"").count(), 2, "{out}");
+            assert!(!out.contains("<DataArray type=\"UInt64\""), "{out}");
+            let back = out
+                .replace(
+                    "type=\"Int64\" Name=\"connectivity\"",
+                    "type=\"UInt64\" Name=\"connectivity\"",
+                )
+                .replace(
+                    "type=\"Int64\" Name=\"offsets\"",
+                    "type=\"UInt64\" Name=\"offsets\"",
+                );
+            assert_eq!(back, text);
+        }
+    }
+
+    /// Text it does not recognise is refused, not half patched.
+    #[test]
+    fn signed_ids_refuses_an_unknown_layout() {
+        assert_eq!(signed_ids(""), None);
+        let text = raw(false);
+        let twice = format!("{text}{text}");
+        assert_eq!(signed_ids(&twice), None);
+        let no_offsets = text.replace("Name=\"offsets\"", "Name=\"ends\"");
+        assert_eq!(signed_ids(&no_offsets), None);
+    }
 }
