@@ -371,7 +371,6 @@ fn atomic_write_replaces_and_leaves_no_tmp() {
     assert!(std::fs::read_to_string(&path)
         .unwrap()
         .contains("UnstructuredGrid"));
-    assert_eq!(tmp_path(&path), dir.join("mesh.vtu.tmp"));
     let json = dir.join("summary.json");
     write_json_atomic(&json, &serde_json::json!({"a": 1})).unwrap();
     write_json_atomic(&json, &serde_json::json!({"a": 2})).unwrap();

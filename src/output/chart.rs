@@ -7,7 +7,7 @@
 //! font the chart is still drawn — frame, lines and markers, no text — and
 //! [`ChartText::Omitted`] says so.
 
-use super::{tmp_path, write_bytes_atomic, OutputError};
+use super::{temp_sibling, write_bytes_atomic, OutputError};
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -43,8 +43,8 @@ pub enum ChartText {
 /// Draws `series` as lines with circular markers, a legend, a title and axis
 /// labels into a 1000 × 700 chart at `path`; the format follows the
 /// extension (`.png` or `.svg`, case-insensitive). `log_x` / `log_y` make an
-/// axis logarithmic. The file is written atomically (PNG via a temporary
-/// `NAME.tmp.png` sibling, SVG via `NAME.tmp`).
+/// axis logarithmic. The file is written atomically, through a temporary
+/// sibling (see [`write_atomic`](super::write_atomic)).
 ///
 /// Axis ranges cover all points with a 5 % margin (a factor on log axes);
 /// with no points at all they are [0, 1] (linear) or [1, 10] (log).
@@ -129,21 +129,17 @@ fn render(
     };
     match format {
         Format::Png => {
-            let mut name = tmp_path(path).into_os_string();
-            name.push(".png");
-            let tmp = PathBuf::from(name);
-            let result = (|| {
-                {
-                    let root = BitMapBackend::new(&tmp, CHART_SIZE).into_drawing_area();
-                    draw_axes(&root, x, y, log_x, log_y, labels, series).map_err(chart_err)?;
-                    root.present().map_err(|e| chart_err(e.to_string()))?;
-                }
-                std::fs::rename(&tmp, path).map_err(|e| OutputError::io(path, e))
-            })();
-            if result.is_err() {
-                let _ = std::fs::remove_file(&tmp);
+            // plotters writes the PNG itself, by path: a temporary sibling
+            // ending in `.png` (its encoder goes by the extension), renamed
+            // over `path` when complete and deleted on any error.
+            let tmp = temp_sibling(path, ".png")?.into_temp_path();
+            {
+                let root = BitMapBackend::new(&tmp, CHART_SIZE).into_drawing_area();
+                draw_axes(&root, x, y, log_x, log_y, labels, series).map_err(chart_err)?;
+                root.present().map_err(|e| chart_err(e.to_string()))?;
             }
-            result
+            tmp.persist(path)
+                .map_err(|e| OutputError::io(path, e.error))
         }
         Format::Svg => {
             let mut text = String::new();
