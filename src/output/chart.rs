@@ -1,10 +1,10 @@
 //! Line charts (`.png` or `.svg`) drawn with plotters.
 //!
 //! Text needs a TrueType font, registered with plotters at run time as
-//! `"sans-serif"`. It is looked up once per process: `$PFEM_FONT` if set,
-//! then DejaVu Sans / Liberation Sans at their usual Debian, Arch and Fedora
-//! paths, then the first few `.ttf` files under `/usr/share/fonts`. Without a
-//! font the chart is still drawn — frame, lines and markers, no text — and
+//! `"sans-serif"`. It is looked up once per process: `$PFEM_FONT` if set
+//! (a font file), else the system's regular sans-serif face as fontdb finds
+//! it through the fontconfig configuration. Without a font the chart is
+//! still drawn — frame, lines and markers, no text — and
 //! [`ChartText::Omitted`] says so.
 
 use super::{temp_sibling, write_bytes_atomic, OutputError};
@@ -338,70 +338,86 @@ fn axis_range(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
     }
 }
 
-/// The font registered as `"sans-serif"`, searched for and loaded once.
+/// The font registered as `"sans-serif"`, searched for and loaded once:
+/// `$PFEM_FONT` if set and loadable, else [`system_sans`].
 fn font() -> Option<&'static Path> {
     static FONT: OnceLock<Option<PathBuf>> = OnceLock::new();
     FONT.get_or_init(|| {
-        font_candidates().into_iter().find(|candidate| {
-            let Ok(bytes) = std::fs::read(candidate) else {
-                return false;
-            };
-            // plotters keeps fonts for the life of the process.
-            let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
-            register_font("sans-serif", FontStyle::Normal, bytes).is_ok()
-        })
+        let chosen = std::env::var_os("PFEM_FONT").map(PathBuf::from);
+        chosen
+            .filter(|p| register(p))
+            .or_else(|| system_sans().into_iter().find(|p| register(p)))
     })
     .as_deref()
 }
 
-/// Font files to try, best first: `$PFEM_FONT`, known sans fonts, then up to
-/// five `.ttf` files found under `/usr/share/fonts` (sans faces first).
-fn font_candidates() -> Vec<PathBuf> {
-    let mut out: Vec<PathBuf> = std::env::var_os("PFEM_FONT")
-        .map(PathBuf::from)
-        .into_iter()
-        .collect();
-    out.extend(
-        [
-            "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
-            "/usr/share/fonts/TTF/DejaVuSans.ttf",
-            "/usr/share/fonts/dejavu/DejaVuSans.ttf",
-            "/usr/share/fonts/dejavu-sans-fonts/DejaVuSans.ttf",
-            "/usr/share/fonts/truetype/liberation/LiberationSans-Regular.ttf",
-            "/usr/share/fonts/liberation-sans/LiberationSans-Regular.ttf",
-        ]
-        .iter()
-        .map(PathBuf::from)
-        .filter(|p| p.is_file()),
-    );
-    let mut found = Vec::new();
-    collect_ttf(Path::new("/usr/share/fonts"), 4, &mut found);
-    found.sort_by_key(|p| {
-        let name = p
-            .file_name()
-            .unwrap_or_default()
-            .to_string_lossy()
-            .to_string();
-        (!name.contains("Sans"), name.len(), name)
-    });
-    out.extend(found.into_iter().take(5));
-    out
+/// Registers the font file at `path` with plotters as `"sans-serif"`.
+fn register(path: &Path) -> bool {
+    let Ok(bytes) = std::fs::read(path) else {
+        return false;
+    };
+    // plotters keeps fonts for the life of the process.
+    let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
+    register_font("sans-serif", FontStyle::Normal, bytes).is_ok()
 }
 
-fn collect_ttf(dir: &Path, depth: usize, out: &mut Vec<PathBuf>) {
-    let Ok(entries) = std::fs::read_dir(dir) else {
-        return;
+/// Regular sans-serif font files found by fontdb, best first.
+///
+/// fontdb reads the fontconfig configuration (its font directories and the
+/// `sans-serif` alias) or, without one, the usual font directories. First
+/// comes the alias' regular face, then those of common sans families, then
+/// every other upright regular sans face. The common families are needed:
+/// fontdb takes the *last* `sans-serif` alias of the configuration, not
+/// fontconfig's best installed match (on Debian with only DejaVu installed
+/// that alias is FreeSans, which is not there). Only files whose first face
+/// is the one wanted are listed, since plotters loads face 0 of a file.
+fn system_sans() -> Vec<PathBuf> {
+    use fontdb::{Database, Family, Query, Source, Stretch, Style, Weight, ID};
+    let mut db = Database::new();
+    db.load_system_fonts();
+    let regular = |family: Family| {
+        db.query(&Query {
+            families: &[family],
+            weight: Weight::NORMAL,
+            stretch: Stretch::Normal,
+            style: Style::Normal,
+        })
     };
-    for entry in entries.flatten() {
-        let p = entry.path();
-        if p.is_dir() {
-            if depth > 0 {
-                collect_ttf(&p, depth - 1, out);
-            }
-        } else if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("ttf")) {
-            out.push(p);
+    let mut ids: Vec<ID> = [
+        Family::SansSerif,
+        Family::Name("DejaVu Sans"),
+        Family::Name("Liberation Sans"),
+        Family::Name("Noto Sans"),
+        Family::Name("Arial"),
+    ]
+    .into_iter()
+    .filter_map(regular)
+    .collect();
+    let mut others: Vec<(&str, ID)> = db
+        .faces()
+        .filter(|f| f.style == Style::Normal && f.weight == Weight::NORMAL && !f.monospaced)
+        .filter_map(|f| {
+            let family = f.families.first().map(|(name, _)| name.as_str())?;
+            family.contains("Sans").then_some((family, f.id))
+        })
+        .collect();
+    others.sort();
+    ids.extend(others.into_iter().map(|(_, id)| id));
+    let mut out: Vec<PathBuf> = Vec::new();
+    for id in ids {
+        let Some(face) = db.face(id).filter(|f| f.index == 0) else {
+            continue;
+        };
+        // Fonts are loaded from files (fontdb's `memmap` feature is off).
+        let Source::File(path) = &face.source else {
+            continue;
+        };
+        let path = path.clone();
+        if !out.contains(&path) {
+            out.push(path);
         }
     }
+    out
 }
 
 #[cfg(test)]
@@ -444,6 +460,23 @@ mod tests {
         let bytes = std::fs::read(&path).unwrap();
         assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// fontdb's candidates are regular font files; where Debian's DejaVu
+    /// Sans is installed it is among them (with only DejaVu installed, first).
+    #[test]
+    fn system_sans_lists_regular_font_files() {
+        let found = system_sans();
+        eprintln!("sans fonts: {found:?}");
+        assert!(found.iter().all(|p| p.is_file()), "{found:?}");
+        let dejavu = Path::new("/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf");
+        if dejavu.is_file() {
+            assert!(found.iter().any(|p| p == dejavu), "{found:?}");
+        }
+        assert!(
+            found.iter().all(|p| !p.to_string_lossy().contains("Mono")),
+            "{found:?}"
+        );
     }
 
     #[test]
