@@ -1,10 +1,11 @@
 //! Scene errors: file, key, message, fix, and where in the file.
 //!
-//! [`SceneError`] renders like a rustc/miette diagnostic: the message, the
-//! file with line and column, the offending line quoted with a caret under
-//! the key, and the fix. Locations come from the toml crate's spans, mapped
+//! [`SceneError`] renders as a rustc diagnostic, through annotate-snippets:
+//! the message, the file with line and column, the offending line quoted
+//! with carets under the key, and the fix. Locations come from the toml crate's spans, mapped
 //! to dotted key paths such as `materials[0].cohesion` by [`KeyIndex`].
 
+use annotate_snippets::{AnnotationKind, Level, Origin, Renderer, Snippet};
 use std::fmt;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
@@ -74,37 +75,58 @@ impl SceneError {
 impl std::error::Error for SceneError {}
 
 impl fmt::Display for SceneError {
+    /// Rendered by annotate-snippets (rustc's renderer), without colour:
+    ///
     /// ```text
     /// error: materials[0].cohesion: cohesion must be ≥ 0, got -1
     ///   --> scene.toml:23:1
     ///    |
     /// 23 | cohesion = -1.0
     ///    | ^^^^^^^^
+    ///    |
     ///    = fix: use a cohesion ≥ 0
     /// ```
+    ///
+    /// Without a location the file is named on the `-->` line alone.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let key = if self.key.is_empty() {
-            String::new()
+        let title = if self.key.is_empty() {
+            self.message.clone()
         } else {
-            format!("{}: ", self.key)
+            format!("{}: {}", self.key, self.message)
         };
-        writeln!(f, "error: {key}{}", self.message)?;
-        let (Some(line), Some(col), Some(snippet)) = (self.line, self.column, &self.snippet) else {
-            writeln!(f, "  --> {}", self.file.display())?;
-            return write!(f, "  = fix: {}", self.fix);
+        let file = self.file.display().to_string();
+        let fix = Level::HELP
+            .with_name(Some("fix"))
+            .message(self.fix.as_str());
+        let title = Level::ERROR.primary_title(title);
+        let report = match (self.line, self.column, &self.snippet) {
+            (Some(line), Some(column), Some(snippet)) => {
+                let span = char_span(snippet, column - 1, self.width);
+                title
+                    .element(
+                        Snippet::source(snippet.as_str())
+                            .line_start(line)
+                            .path(file.as_str())
+                            .annotation(AnnotationKind::Primary.span(span)),
+                    )
+                    .element(fix)
+            }
+            _ => title.element(Origin::path(file.as_str())).element(fix),
         };
-        let pad = " ".repeat(line.to_string().len());
-        writeln!(f, "{pad}--> {}:{line}:{col}", self.file.display())?;
-        writeln!(f, "{pad} |")?;
-        writeln!(f, "{line} | {snippet}")?;
-        let lead: String = snippet
-            .chars()
-            .take(col - 1)
-            .map(|c| if c == '\t' { '\t' } else { ' ' })
-            .collect();
-        writeln!(f, "{pad} | {lead}{}", "^".repeat(self.width))?;
-        write!(f, "{pad} = fix: {}", self.fix)
+        f.write_str(&Renderer::plain().render(&[report]))
     }
+}
+
+/// Byte range of `width` characters (at least one, where the line has
+/// one) from character `column` of `line`, clamped to the line.
+fn char_span(line: &str, column: usize, width: usize) -> Range<usize> {
+    let byte = |chars: usize| {
+        line.char_indices()
+            .nth(chars)
+            .map_or(line.len(), |(i, _)| i)
+    };
+    let start = byte(column);
+    start..byte(column + width.max(1)).max(start)
 }
 
 /// One key of a parsed document: its dotted path and the spans of the key and value.
@@ -295,31 +317,16 @@ fn humane_type(t: &str) -> &str {
     }
 }
 
-/// The option closest to `word` by edit distance, if within a third of its length (≥ 2).
+/// The option closest to `word` by Levenshtein distance ([`strsim`]), if
+/// within a third of its length (≥ 2); the first of equally close options.
 fn closest(word: &str, options: &[String]) -> Option<String> {
     let limit = (word.chars().count() / 3).max(2);
     options
         .iter()
-        .map(|o| (edit_distance(word, o), o))
+        .map(|o| (strsim::levenshtein(word, o), o))
         .filter(|(d, _)| *d <= limit)
         .min_by_key(|(d, _)| *d)
         .map(|(_, o)| o.clone())
-}
-
-/// Levenshtein distance between two strings.
-fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut prev = row[0];
-        row[0] = i + 1;
-        for (j, cb) in b.iter().enumerate() {
-            let cur = row[j + 1];
-            row[j + 1] = (prev + usize::from(ca != *cb)).min(row[j] + 1).min(cur + 1);
-            prev = cur;
-        }
-    }
-    row[b.len()]
 }
 
 /// Key path of the line holding byte `pos`, for text that does not parse:
@@ -412,12 +419,49 @@ mod tests {
         let shown = e.to_string();
         assert_eq!(e.line, Some(4));
         assert_eq!(e.column, Some(1));
-        assert!(shown.contains("--> s.toml:4:1"), "{shown}");
+        assert_eq!(
+            shown,
+            "error: materials[0].cohesion: bad\n \
+             --> s.toml:4:1\n  \
+             |\n\
+             4 | cohesion = -1.0\n  \
+             | ^^^^^^^^\n  \
+             |\n  \
+             = fix: use c ≥ 0"
+        );
+    }
+
+    /// Tabs and non-ASCII text before the key keep the carets under it;
+    /// the column counts characters.
+    #[test]
+    fn carets_follow_tabs_and_wide_characters() {
+        let text = "a = 1\n\tcohésion = é\r\nb = 2\n";
+        let at = text.find("coh").unwrap();
+        let e = SceneError::new(Path::new("t.toml"), "k", "m", "f").at(text, at..at + 9);
+        assert_eq!((e.line, e.column, e.width), (Some(2), Some(2), 8));
+        assert_eq!(e.snippet.as_deref(), Some("\tcohésion = é"));
+        let shown = e.to_string();
+        assert!(shown.contains("--> t.toml:2:2\n"), "{shown}");
         assert!(
-            shown.contains("4 | cohesion = -1.0\n  | ^^^^^^^^\n"),
+            shown.contains("2 |     cohésion = é\n  |     ^^^^^^^^\n"),
             "{shown}"
         );
-        assert!(shown.contains("= fix: use c ≥ 0"), "{shown}");
+        let value = text.rfind('é').unwrap();
+        let e = SceneError::new(Path::new("t.toml"), "k", "m", "f").at(text, value..text.len());
+        assert_eq!((e.line, e.column, e.width), (Some(2), Some(13), 1));
+        assert!(e.to_string().contains("--> t.toml:2:13\n"), "{e}");
+    }
+
+    /// An error without a location still names the file and the fix.
+    #[test]
+    fn display_without_location_names_file_and_fix() {
+        let e = SceneError::new(Path::new("dir/s.toml"), "", "cannot read", "check the path");
+        assert_eq!(
+            e.to_string(),
+            "error: cannot read\n--> dir/s.toml\n = fix: check the path"
+        );
+        let e = SceneError::new(Path::new("s.toml"), "time", "bad", "add it");
+        assert!(e.to_string().starts_with("error: time: bad\n"), "{e}");
     }
 
     #[test]
@@ -427,6 +471,15 @@ mod tests {
         assert_eq!(parent("a[0].b"), "a[0]");
         assert_eq!(parent("a[0]"), "a");
         assert_eq!(parent("a"), "");
-        assert_eq!(edit_distance("cohesionn", "cohesion"), 1);
+    }
+
+    #[test]
+    fn suggestions_are_close_options_only() {
+        let options: Vec<String> = ["smooth", "rough", "friction", "adhesion"]
+            .map(String::from)
+            .to_vec();
+        assert_eq!(closest("smoth", &options).as_deref(), Some("smooth"));
+        assert_eq!(closest("adheison", &options).as_deref(), Some("adhesion"));
+        assert_eq!(closest("glued", &options), None);
     }
 }
