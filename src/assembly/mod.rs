@@ -16,13 +16,14 @@
 //! `Ē = ∫ B dΩ` (T3: one constant-stress point). In Clarabel's form
 //! `A x + s = b` the rows read `A = −[G Ē_k, H]`, `b = 0`.
 
+mod element;
 mod material;
 
+pub use element::*;
 pub use material::*;
 
-use crate::config::ElementKind;
 use crate::mesh::{ElemKey, Element, NodeKey};
-use pfem_kernels::{linear_stress_operators, ConeKind, Tri3, Tri6, TRI6_HRZ_FRACTIONS};
+use pfem_kernels::ConeKind;
 
 /// Key of a column (unknown) of the conic program.
 #[derive(
@@ -180,18 +181,16 @@ pub struct StepParams {
     pub gravity: [f64; 2],
     /// Whether inertia is included (dynamic mode).
     pub inertia: bool,
-    /// Velocity element.
-    pub element: ElementKind,
 }
 
-/// Assembles the elements of one part.
+/// Assembles the elements of one part, all of element type `E`.
 ///
 /// `materials[body]` gives each body's dissipation form and density.
 ///
 /// `pressure(id)` is the lagged mean stress and `plastic(id)` the
 /// accumulated plastic shear strain at particle `id`, read by
 /// pressure-dependent (non-associated) materials only.
-pub fn assemble_elements(
+pub fn assemble_elements<E: VelocityElement>(
     elements: &[Element],
     materials: &[MaterialForm],
     params: &StepParams,
@@ -202,63 +201,19 @@ pub fn assemble_elements(
     let mut ops = [0.0; OPS_LEN];
     for e in elements {
         let form = &materials[e.body as usize];
-        let (nodes, points, area) = stress_point_operators(e, params.element, &mut ops);
+        let area = E::operators(&e.vertices, &mut ops);
         debug_assert!(area > 0.0, "element {:?} is not counter-clockwise", e.key);
-        let cols = 2 * nodes;
-        for k in 0..points {
-            let ebar = &ops[k * 3 * cols..(k + 1) * 3 * cols];
+        for k in 0..E::POINTS {
+            let ebar = &ops[k * 3 * E::COLS..(k + 1) * 3 * E::COLS];
             let (point_form, strength) = form.point_form(
-                stress_point_value(e, k, points, pressure),
-                stress_point_value(e, k, points, plastic),
+                E::point_value(&e.key, k, pressure),
+                E::point_value(&e.key, k, plastic),
             );
-            assemble_point(&mut out, e, k as u8, ebar, cols, &point_form, strength);
+            assemble_point(&mut out, e, k as u8, ebar, E::COLS, &point_form, strength);
         }
-        lumped_terms(&mut out, e, nodes, area, form.density, params);
+        lumped_terms::<E>(&mut out, e, area, form.density, params);
     }
     out
-}
-
-/// A particle field (lagged pressure, plastic strain) at stress point `k`
-/// of an element with `points` stress points: its vertex's value (T6) or
-/// the mean of the element's vertices (T3).
-pub fn stress_point_value(
-    e: &Element,
-    k: usize,
-    points: usize,
-    value: &(dyn Fn(u64) -> f64 + Sync),
-) -> f64 {
-    if points == 1 {
-        e.key.iter().map(|&i| value(i)).sum::<f64>() / 3.0
-    } else {
-        value(e.key[k])
-    }
-}
-
-/// Length of the buffer for [`stress_point_operators`].
-pub const OPS_LEN: usize = 3 * 3 * 12;
-
-/// The strain-rate operators `Ē_k` of an element's stress points
-/// (T6: three vertices, `Ē_k = ∫ λ_k B`; T3: one, `Ē = ∫ B`), written into
-/// `ops` as `points × 3 × (2·nodes)`. Returns `(nodes, points, area)`.
-pub fn stress_point_operators(
-    e: &Element,
-    kind: ElementKind,
-    ops: &mut [f64; OPS_LEN],
-) -> (usize, usize, f64) {
-    match kind {
-        ElementKind::T6 => {
-            let area = linear_stress_operators::<Tri6>(&e.vertices, ops);
-            (6, 3, area)
-        }
-        ElementKind::T3 => {
-            let mut vtx = [0.0; 3 * 3 * 6];
-            let area = linear_stress_operators::<Tri3>(&e.vertices, &mut vtx);
-            for i in 0..18 {
-                ops[i] = vtx[i] + vtx[18 + i] + vtx[36 + i];
-            }
-            (3, 1, area)
-        }
-    }
 }
 
 /// Rows `−[G Ē, H]` of one stress point, one group per cone block.
@@ -327,22 +282,11 @@ fn assemble_point(
     }
 }
 
-/// Share of an element's mass lumped at its node `a` (T6: HRZ, 3/57 at
-/// the corners and 16/57 at the midsides; T3: a third each).
-pub fn lumped_fraction(nodes: usize, a: usize) -> f64 {
-    if nodes == 6 {
-        TRI6_HRZ_FRACTIONS[a]
-    } else {
-        1.0 / 3.0
-    }
-}
-
 /// Lumped mass and gravity: `q_v −= m g` and, with inertia,
 /// `P += m/Δt`, `q_v −= m vₙ/Δt`.
-fn lumped_terms(
+fn lumped_terms<E: VelocityElement>(
     out: &mut PartAssembly,
     e: &Element,
-    nodes: usize,
     area: f64,
     density: f64,
     params: &StepParams,
@@ -351,8 +295,8 @@ fn lumped_terms(
     if mass == 0.0 {
         return;
     }
-    for a in 0..nodes {
-        let m = mass * lumped_fraction(nodes, a);
+    for a in 0..E::NODES {
+        let m = mass * E::lumped_fraction(a);
         for c in 0..2 {
             let (mut q, mut p) = (-m * params.gravity[c], 0.0);
             if params.inertia {

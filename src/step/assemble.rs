@@ -10,6 +10,7 @@ use crate::parallel;
 use crate::program::ConicProgram;
 use crate::rigid::{assemble_contacts, detect, Contact};
 use crate::state::State;
+use crate::with_element;
 use rayon::prelude::*;
 
 /// The gathered program of one attempt (a Δt and a lagged pressure).
@@ -31,16 +32,18 @@ pub fn assemble(ctx: &Context, state: &State, mesh: &Mesh, dt: f64, pressure: &[
         dt,
         gravity: scene.gravity,
         inertia: scene.mode == Mode::Dynamic,
-        element: scene.mesh.element,
     };
     let forms = &ctx.forms;
     let mut assemblies: Vec<PartAssembly> = mesh
         .part_elements
         .par_iter()
         .map(|e| {
-            assemble_elements(e, forms, &params, &|id| pressure[id as usize], &|id| {
-                state.plastic_strain_of(id)
-            })
+            let pressure = |id: u64| pressure[id as usize];
+            let plastic = |id: u64| state.plastic_strain_of(id);
+            with_element!(
+                scene.mesh.element,
+                assemble_elements(e, forms, &params, &pressure, &plastic)
+            )
         })
         .collect();
     let rigid = &state.rigid;

@@ -22,7 +22,7 @@ pub mod update;
 
 pub use assemble::{assemble, Assembled};
 pub use pressure::{PressureIteration, MAX_PRESSURE_ITERATIONS, PRESSURE_TOLERANCE};
-pub use recover::{lagged_pressure, mean_stress, particle_mean, stress_points, StepResult};
+pub use recover::{lagged_pressure, mean_stress, particle_mean, StepResult};
 pub use remesh::{boundary_nodes, partition, remesh, Mesh, Split};
 pub use timing::{Phase, Timer, Timings};
 pub use update::update;

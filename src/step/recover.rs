@@ -6,16 +6,16 @@
 use super::assemble::Assembled;
 use super::remesh::Mesh;
 use super::Context;
-use crate::assembly::{
-    lumped_fraction, stress_point_operators, stress_point_value, ColKey, RowKey, OPS_LEN,
-};
-use crate::config::{ElementKind, Mode};
+use crate::assembly::{ColKey, MaterialForm, RowKey, VelocityElement, OPS_LEN};
+use crate::config::Mode;
 use crate::energy::EnergyBudget;
+use crate::mesh::Element;
 use crate::mesh::NodeKey;
 use crate::parallel;
 use crate::rigid::{body_energy, body_loads, body_steps, soil_contact_forces, BodyStep};
 use crate::solve::{Accuracy, Solution};
 use crate::state::State;
+use crate::with_element;
 use pfem_kernels::{stress_from_multipliers, D2};
 use std::collections::HashMap;
 
@@ -98,65 +98,21 @@ pub fn extract(
         .map(|g| (g.key, (g.row, g.cone.dim())))
         .collect();
     let z_of = |k: RowKey| rows.get(&k).map(|&(r, d)| sol.z[r..r + d].to_vec());
-    let forms = &ctx.forms;
-    let points = stress_points(scene.mesh.element);
-    let mut stress = Vec::with_capacity(mesh.elements.len() * points);
-    let mut dissipation = Vec::with_capacity(mesh.elements.len());
-    let mut ops = [0.0; OPS_LEN];
-    let mut energy = EnergyBudget::default();
-    let inertia = scene.mode == Mode::Dynamic;
     let lagged = |id: u64| pressure.get(id as usize).copied().unwrap_or(0.0);
     let plastic = |id: u64| state.plastic_strain_of(id);
-    let mut strain_rate = Vec::with_capacity(mesh.elements.len() * points);
-    for e in &mesh.elements {
-        let material = &forms[e.body as usize];
-        let (nodes, _, area) = stress_point_operators(e, scene.mesh.element, &mut ops);
-        let v: Vec<f64> = e.nodes[..nodes]
-            .iter()
-            .flat_map(|n| [0u8, 1].map(|c| col(ColKey::Vel(*n, c)).map_or(0.0, |j| sol.x[j])))
-            .collect();
-        let mass = material.density * area;
-        for a in 0..nodes {
-            let m = mass * lumped_fraction(nodes, a);
-            let va = [v[2 * a], v[2 * a + 1]];
-            energy.add_node(m, e.vel[a], va, scene.gravity, dt, inertia);
-        }
-        let cols = 2 * nodes;
-        // Plastic power: Σ_k σ_k · Ē_k v (the dissipation at the optimum).
-        let mut d = 0.0;
-        for k in 0..points {
-            let (form, scale) = material.point_form(
-                stress_point_value(e, k, points, &lagged),
-                stress_point_value(e, k, points, &plastic),
-            );
-            let mut z = Vec::with_capacity(form.rows());
-            for sub in 0..form.cones.len() as u8 {
-                z.extend(z_of(RowKey::Stress(e.key, k as u8, sub)).unwrap_or_default());
-            }
-            let mut s = [0.0; 3];
-            stress_from_multipliers::<D2>(&form, &z, &mut s);
-            // A pressure-dependent point's objective dᵀĒv was scaled by its
-            // strength: so is the d in σ = d − Gᵀz.
-            if let Some(scale) = scale {
-                for (si, di) in s.iter_mut().zip(&form.objective_e) {
-                    *si += (scale - 1.0) * di;
-                }
-            }
-            let ebar = &ops[k * 3 * cols..(k + 1) * 3 * cols];
-            // Ē_k v = ∫ λ_k ε̇ (T6; ∫ λ_k = A/3) or ∫ ε̇ (T3): the point's
-            // mean strain rate, Mandel order.
-            let weight = area / points as f64;
-            let mut rate = [0.0; 3];
-            for (i, si) in s.iter().enumerate() {
-                let ev = (0..cols).map(|c| ebar[i * cols + c] * v[c]).sum::<f64>();
-                d += si * ev;
-                rate[i] = ev / weight;
-            }
-            stress.push([s[0], s[1], s[2] * std::f64::consts::FRAC_1_SQRT_2]);
-            strain_rate.push([rate[0], rate[1], rate[2] * std::f64::consts::FRAC_1_SQRT_2]);
-        }
-        dissipation.push(d);
-    }
+    let fields = PointFields {
+        forms: &ctx.forms,
+        col: &col,
+        z_of: &z_of,
+        x: &sol.x,
+        lagged: &lagged,
+        plastic: &plastic,
+        gravity: scene.gravity,
+        inertia: scene.mode == Mode::Dynamic,
+        dt,
+    };
+    let (stress, strain_rate, dissipation, mut energy) =
+        with_element!(scene.mesh.element, element_fields(&fields, &mesh.elements));
     let bodies = body_steps(&state.rigid, &|k| col(k).map(|j| sol.x[j]));
     let p_soil = soil_contact_forces(&asm.contacts, &state.rigid, dt, &z_of);
     let loads = body_loads(&asm.contacts, &state.rigid, &p_soil);
@@ -191,10 +147,11 @@ pub fn extract(
         .map(|(j, k)| 0.5 * p.nzval[k] * dt * sol.x[j] * sol.x[j])
         .sum();
     let n = state.particles.len();
-    let particle_stress = particle_mean(scene.mesh.element, n, mesh, &stress);
-    let particle_strain_rate = particle_mean(scene.mesh.element, n, mesh, &strain_rate);
+    let kind = scene.mesh.element;
+    let particle_stress = with_element!(kind, particle_mean(n, mesh, &stress));
+    let particle_strain_rate = with_element!(kind, particle_mean(n, mesh, &strain_rate));
     let pressure = if ctx.lagged {
-        lagged_pressure(scene.mesh.element, n, mesh, &stress)
+        with_element!(kind, lagged_pressure(n, mesh, &stress))
     } else {
         mean_stress(&particle_stress)
     };
@@ -216,31 +173,98 @@ pub fn extract(
     }
 }
 
-/// Stress points per element: the three vertices of a T6, the one point
-/// of a T3.
-pub fn stress_points(kind: ElementKind) -> usize {
-    if kind == ElementKind::T6 {
-        3
-    } else {
-        1
+/// What the element loop of the recovery reads.
+struct PointFields<'a> {
+    forms: &'a [MaterialForm],
+    col: &'a dyn Fn(ColKey) -> Option<usize>,
+    z_of: &'a dyn Fn(RowKey) -> Option<Vec<f64>>,
+    x: &'a [f64],
+    lagged: &'a (dyn Fn(u64) -> f64 + Sync),
+    plastic: &'a (dyn Fn(u64) -> f64 + Sync),
+    gravity: [f64; 2],
+    inertia: bool,
+    dt: f64,
+}
+
+/// Stress and strain rate per stress point, plastic power per element and
+/// the soil's energy terms, for elements of type `E`.
+#[allow(clippy::type_complexity)]
+fn element_fields<E: VelocityElement>(
+    f: &PointFields,
+    elements: &[Element],
+) -> (Vec<[f64; 3]>, Vec<[f64; 3]>, Vec<f64>, EnergyBudget) {
+    let (col, z_of, dt) = (f.col, f.z_of, f.dt);
+    let mut stress = Vec::with_capacity(elements.len() * E::POINTS);
+    let mut strain_rate = Vec::with_capacity(elements.len() * E::POINTS);
+    let mut dissipation = Vec::with_capacity(elements.len());
+    let mut ops = [0.0; OPS_LEN];
+    let mut energy = EnergyBudget::default();
+    let mut v = [0.0; 12];
+    let mut z = Vec::new();
+    for e in elements {
+        let material = &f.forms[e.body as usize];
+        let area = E::operators(&e.vertices, &mut ops);
+        for (c, vc) in v[..E::COLS].iter_mut().enumerate() {
+            *vc = col(ColKey::Vel(e.nodes[c / 2], (c % 2) as u8)).map_or(0.0, |j| f.x[j]);
+        }
+        let mass = material.density * area;
+        for a in 0..E::NODES {
+            let m = mass * E::lumped_fraction(a);
+            let va = [v[2 * a], v[2 * a + 1]];
+            energy.add_node(m, e.vel[a], va, f.gravity, dt, f.inertia);
+        }
+        let cols = E::COLS;
+        // Plastic power: Σ_k σ_k · Ē_k v (the dissipation at the optimum).
+        let mut d = 0.0;
+        for k in 0..E::POINTS {
+            let (form, scale) = material.point_form(
+                E::point_value(&e.key, k, f.lagged),
+                E::point_value(&e.key, k, f.plastic),
+            );
+            z.clear();
+            for sub in 0..form.cones.len() as u8 {
+                z.extend(z_of(RowKey::Stress(e.key, k as u8, sub)).unwrap_or_default());
+            }
+            let mut s = [0.0; 3];
+            stress_from_multipliers::<D2>(&form, &z, &mut s);
+            // A pressure-dependent point's objective dᵀĒv was scaled by its
+            // strength: so is the d in σ = d − Gᵀz.
+            if let Some(scale) = scale {
+                for (si, di) in s.iter_mut().zip(&form.objective_e) {
+                    *si += (scale - 1.0) * di;
+                }
+            }
+            let ebar = &ops[k * 3 * cols..(k + 1) * 3 * cols];
+            // Ē_k v = ∫ λ_k ε̇ (T6; ∫ λ_k = A/3) or ∫ ε̇ (T3): the point's
+            // mean strain rate, Mandel order.
+            let weight = area / E::POINTS as f64;
+            let mut rate = [0.0; 3];
+            for (i, si) in s.iter().enumerate() {
+                let ev = (0..cols).map(|c| ebar[i * cols + c] * v[c]).sum::<f64>();
+                d += si * ev;
+                rate[i] = ev / weight;
+            }
+            stress.push([s[0], s[1], s[2] * std::f64::consts::FRAC_1_SQRT_2]);
+            strain_rate.push([rate[0], rate[1], rate[2] * std::f64::consts::FRAC_1_SQRT_2]);
+        }
+        dissipation.push(d);
     }
+    (stress, strain_rate, dissipation, energy)
 }
 
 /// A per-stress-point field (3 per T6, 1 per T3) averaged at each of the
 /// `n` particles over the stress points it carries (T6: element vertices;
 /// T3: the element's one point); zero for particles in no element.
-pub fn particle_mean(
-    kind: ElementKind,
+pub fn particle_mean<E: VelocityElement>(
     n: usize,
     mesh: &Mesh,
     field: &[[f64; 3]],
 ) -> Vec<[f64; 3]> {
-    let points = stress_points(kind);
     let mut sum = vec![[0.0; 3]; n];
     let mut cnt = vec![0.0; n];
     for (ei, e) in mesh.elements.iter().enumerate() {
         for (k, &id) in e.key.iter().enumerate() {
-            let s = field[ei * points + if points == 3 { k } else { 0 }];
+            let s = field[ei * E::POINTS + E::vertex_point(k)];
             for c in 0..3 {
                 sum[id as usize][c] += s[c];
             }
@@ -270,8 +294,8 @@ pub fn particle_mean(
 /// swung between ±4·10⁴ Pa, twenty times the geostatic stress, from one
 /// pass to the next), and fed back as strength it kept the iteration from
 /// converging.
-pub fn lagged_pressure(kind: ElementKind, n: usize, mesh: &Mesh, stress: &[[f64; 3]]) -> Vec<f64> {
-    let points = stress_points(kind);
+pub fn lagged_pressure<E: VelocityElement>(n: usize, mesh: &Mesh, stress: &[[f64; 3]]) -> Vec<f64> {
+    let points = E::POINTS;
     let mut sum = vec![0.0; n];
     let mut weight = vec![0.0; n];
     for (ei, e) in mesh.elements.iter().enumerate() {
