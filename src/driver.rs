@@ -114,7 +114,7 @@ pub fn run(
     }
     let needs_mesh = column.is_some() || scene.report.penetration.is_some();
     let final_mesh = if needs_mesh {
-        state.current_mesh(scene)
+        step::final_mesh(scene, &state)
     } else {
         Vec::new()
     };

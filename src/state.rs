@@ -69,16 +69,6 @@ impl State {
             mesh: Vec::new(),
         }
     }
-
-    /// Triangles of the alpha-shape mesh of the current particles at the
-    /// scene's α (one part, no memory of the last step's triangles: the
-    /// mesh the report reads the final deposit from).
-    pub fn current_mesh(&self, scene: &Scene) -> Vec<[u64; 3]> {
-        let p = &self.particles;
-        let ids: Vec<u64> = p.id.iter().map(|i| i.0).collect();
-        let exclude = |c: [f64; 2]| self.rigid.iter().any(|r| r.shape.contains(c));
-        crate::remesh::mesh(&ids, &p.pos, &self.spacing, 1, scene.mesh.alpha, &exclude)
-    }
 }
 
 impl ParticleLookup for Particles {

@@ -8,6 +8,7 @@ use crate::error::Error;
 use crate::output::{write_json_atomic, History, Series, TimingLog};
 use crate::record::{BodyRecord, EnergyRecord, StepRecord, TimingRecord};
 use crate::report::{Accumulated, ColumnReport, LastStep};
+use crate::solve::Accuracy;
 use crate::state::State;
 use crate::step::{Context, Solved, Timings};
 use std::path::PathBuf;
@@ -167,6 +168,9 @@ impl<'a> Recorder<'a> {
         acc.retries += solved.retries as u64;
         if solved.pressure.unconverged() {
             acc.pressure_unconverged += 1;
+        }
+        if res.accuracy == Accuracy::Reduced {
+            acc.almost_solved += 1;
         }
         let program = &solved.assembled.program;
         acc.last = Some(LastStep {

@@ -3,8 +3,11 @@
 //!
 //! Every step the particle cloud is triangulated anew:
 //!
-//! 1. [`local_spacing`]: `h_i` = distance from particle `i` to its nearest
-//!    other particle (kd-tree).
+//! 1. The alpha test's yardstick `h_i` comes from the caller: a run passes
+//!    each particle's nominal spacing (its body's spacing function at its
+//!    initial position, `State::spacing`), so a dilating flow keeps its
+//!    mesh; [`local_spacing`] (the distance to the nearest other particle,
+//!    by kd-tree) serves clouds that have no nominal spacing.
 //! 2. [`mesh_part`]: each part Delaunay-triangulates its local points
 //!    (owned + halo, see [`crate::partition`]) and keeps a triangle iff
 //!    * its circumradius `R ≤ α·h̄`, `h̄` the mean `h` of its three vertices

@@ -31,6 +31,10 @@ pub struct Accumulated {
     /// Steps whose pressure iteration ended on its cap unconverged.
     #[serde(default)]
     pub pressure_unconverged: u64,
+    /// Steps whose accepted solve Clarabel ended "almost solved" (within
+    /// its reduced tolerances only).
+    #[serde(default)]
+    pub almost_solved: u64,
 }
 
 /// The figures of the last solved step.
@@ -111,6 +115,9 @@ pub struct Summary {
     pub retries: u64,
     /// Steps whose pressure iteration ended unconverged on its cap.
     pub pressure_unconverged_steps: u64,
+    /// Steps whose accepted solve was only "almost solved" by Clarabel
+    /// (within its reduced tolerances).
+    pub almost_solved_steps: u64,
     /// Whether the run ended at rest (`time.stop_at_rest`).
     pub stopped_at_rest: bool,
     /// `report.bearing_capacity`: F/(c·B) at first contact.
@@ -142,7 +149,7 @@ pub struct RunRecords<'a> {
     pub records: &'a [StepRecord],
     /// The moving bodies' curves (from the records).
     pub curves: &'a [PenetrationCurve],
-    /// The mesh of the final particles ([`State::current_mesh`]).
+    /// The mesh of the final particles (`step::final_mesh`).
     pub final_mesh: &'a [[u64; 3]],
     /// The granular-column report, if the scene asks for one.
     pub column: Option<&'a ColumnReport>,
@@ -174,6 +181,7 @@ pub fn summarise(run: &RunRecords) -> Summary {
         kinetic_energy_max: acc.max_kinetic_energy,
         retries: acc.retries,
         pressure_unconverged_steps: acc.pressure_unconverged,
+        almost_solved_steps: acc.almost_solved,
         stopped_at_rest: run.stopped_at_rest,
         bearing_capacity_factor: scene
             .report

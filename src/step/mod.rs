@@ -164,6 +164,15 @@ pub fn step<T>(
     Ok(seen)
 }
 
+/// The triangles of the mesh a step starting from `state` would build (one
+/// part, in this process; with the last step's triangles kept where
+/// `mesh.alpha_keep` asks for it): the final mesh the report reads a
+/// deposit or the soil cover from.
+pub fn final_mesh(scene: &Scene, state: &State) -> Vec<[u64; 3]> {
+    let ctx = Context::new(scene, 1, &crate::parallel::Serial);
+    remesh(&ctx, state, partition(&ctx, state)).triangles
+}
+
 /// The mesh and program of the current state for a step of length `dt`
 /// with the lagged pressure `pressure`: the phases before the solve, for
 /// tests and benchmarks that look at the program itself.
