@@ -424,7 +424,8 @@ mod tests {
             assert!((least_l - 1.0 - r).abs() < 1e-6 * (1.0 + r), "a = {a}");
             assert!((most_h - hmax).abs() < 1e-4 * hmax, "a = {a}");
         }
-        // The column: 16 % above Lube's 1.2·a.
+        // The default column (configs/column_collapse.toml, a = 0.5): 16 %
+        // above Lube's 1.2·a.
         let (r, h) = super::static_deposit_bounds(0.5, t);
         assert!((r - 0.6944).abs() < 1e-4 && h == 0.5);
     }

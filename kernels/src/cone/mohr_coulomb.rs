@@ -17,7 +17,7 @@ use std::f64::consts::SQRT_2;
 /// is eliminated — `(ε̇v, sinφ(ε̇x − ε̇y), sinφ γ̇xy) ∈ SOC(3)` with
 /// `D = c·cotφ·ε̇v` — one cone of three rows and no variable per stress
 /// point (the form with `t` and an equality row stalls Clarabel on
-/// granular flow; measured in issue notes). At φ = 0 it is Tresca:
+/// granular flow). At φ = 0 it is Tresca:
 /// `ε̇v = 0` and `D = c ‖(ε̇x − ε̇y, γ̇xy)‖` with one auxiliary.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MohrCoulomb {
