@@ -6,9 +6,7 @@
 //! iteration re-solves each step with a lagged pressure gathered from the
 //! parts' elements.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;

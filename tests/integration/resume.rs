@@ -3,9 +3,7 @@
 //! (summary.json, every VTK file and series.pvd byte for byte; history.csv
 //! except the wall-clock timing columns).
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};

@@ -3,9 +3,7 @@
 //! body dropped on clay (the discrete energy budget closes every step, it
 //! comes to rest) and the alpha-shape never bridging a penetrator.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use pfem::config::Shape;
 use pfem::record::StepRecord;
 use pfem::report::Summary;

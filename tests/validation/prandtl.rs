@@ -6,8 +6,6 @@
 //!   (configs/footing_mc30.toml);
 //! - the error shrinks as the particles near the footing corners are refined.
 
-mod common;
-
 use pfem::config::Scene;
 use pfem::driver::{run, RunOptions};
 use pfem::report::Summary;
