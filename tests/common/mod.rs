@@ -1,8 +1,69 @@
-//! Helpers shared by the output-comparison tests (resume, parts): history.csv
-//! and summary.json equality, byte equality with the first difference named.
+//! Helpers shared by the test binaries: fresh output directories, runs in
+//! this process and through the `pfem` binary, history.csv and summary.json
+//! equality, byte equality with the first difference named, and the
+//! published reference values (`reference`).
 #![allow(dead_code)]
 
-use std::path::Path;
+pub mod reference;
+
+use pfem::config::Scene;
+use pfem::driver::{run, RunOptions};
+use pfem::report::Summary;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// `CARGO_TARGET_TMPDIR/group/name`, removed if left over from an earlier
+/// run (not created: a run creates its own output directory).
+pub fn fresh_dir(group: &str, name: &str) -> PathBuf {
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(group)
+        .join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+/// Runs `scene` in this process on `parts` in-process parts into `out`.
+pub fn run_in_process(scene: &Scene, out: &Path, parts: usize) -> Summary {
+    let opts = RunOptions {
+        out: out.to_path_buf(),
+        parts,
+        progress: false,
+        resume: false,
+    };
+    run(
+        scene,
+        Path::new(&scene.name),
+        &opts,
+        &pfem::parallel::Serial,
+    )
+    .unwrap_or_else(|e| panic!("{}: {e}", scene.name))
+    .expect("one process reports")
+}
+
+/// `pfem run scene --parts parts --quiet --out out`, which must succeed.
+pub fn run_binary(scene: &Path, out: &Path, parts: usize) {
+    let o = Command::new(env!("CARGO_BIN_EXE_pfem"))
+        .arg("run")
+        .arg(scene)
+        .args(["--quiet", "--parts", &parts.to_string(), "--out"])
+        .arg(out)
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "pfem run {} --parts {parts}: {:?}\n{}",
+        scene.display(),
+        o.status,
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+/// The summary.json of a finished run in `dir`.
+pub fn read_summary(dir: &Path) -> Summary {
+    let path = dir.join("summary.json");
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
 
 /// The step records of a history.csv.
 pub fn read_history(path: &Path) -> pfem::output::HistoryFile {

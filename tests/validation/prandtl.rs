@@ -1,33 +1,27 @@
-//! Validation: Prandtl (1920) and Prandtl–Reissner bearing capacity of a
-//! smooth strip footing on weightless soil (docs/references.md).
+//! Prandtl (1920) and Prandtl–Reissner bearing capacity of a smooth strip
+//! footing on weightless soil, against tests/reference/published.toml
+//! (docs/references.md, "Strip footing, plane strain, rigid-plastic"):
 //!
-//! - Tresca: `N_c = 2 + π = 5.1416`, tolerance 1.0 % (configs/footing_tresca.toml);
-//! - Mohr–Coulomb φ = 30°: `N_c = (N_q − 1) cot φ = 30.14`, tolerance 2 %
+//! - Tresca: `N_c = 2 + π`, tolerance 1 % (configs/footing_tresca.toml);
+//! - Mohr–Coulomb φ = 30°: the tabulated exact `N_c = 30.14`, tolerance 2 %
 //!   (configs/footing_mc30.toml);
-//! - the error shrinks as the particles near the footing corners are refined.
+//! - and two properties of the solution that hold at any resolution: the
+//!   pressure iteration with ψ = φ is the associated solution, and every
+//!   stress point's strain rate obeys the flow rule.
+//!
+//! - the Tresca error shrinks as the particles near the corners are refined.
 
+use crate::common::reference::reference;
+use crate::common::{fresh_dir, run_in_process};
 use pfem::config::Scene;
-use pfem::driver::{run, RunOptions};
 use pfem::report::Summary;
 use std::path::{Path, PathBuf};
 
-fn out_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("pfem-test-{}-{}", name, std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
-
+/// Runs a footing scene on two in-process parts; its `N_c`, summary and
+/// output directory.
 fn nc(scene: &Scene, name: &str) -> (f64, Summary, PathBuf) {
-    let out = out_dir(name);
-    let opts = RunOptions {
-        out: out.clone(),
-        parts: 2,
-        progress: false,
-        resume: false,
-    };
-    let s = run(scene, Path::new(name), &opts, &pfem::parallel::Serial)
-        .expect("footing run succeeds")
-        .expect("one process reports");
+    let out = fresh_dir("prandtl", name);
+    let s = run_in_process(scene, &out, 2);
     (
         s.bearing_capacity_factor
             .expect("bearing_capacity_factor in summary"),
@@ -36,32 +30,24 @@ fn nc(scene: &Scene, name: &str) -> (f64, Summary, PathBuf) {
     )
 }
 
-fn nc_mc(phi_deg: f64) -> f64 {
-    let phi = phi_deg.to_radians();
-    let nq = (std::f64::consts::PI * phi.tan()).exp()
-        * (std::f64::consts::FRAC_PI_4 + phi / 2.0).tan().powi(2);
-    (nq - 1.0) / phi.tan()
-}
-
-#[test]
-fn reference_factors_match_the_table() {
-    // docs/references.md table: φ = 30° → N_c = 30.140.
-    assert!((nc_mc(30.0) - 30.140).abs() < 5e-4);
-    assert!((nc_mc(20.0) - 14.835).abs() < 5e-4);
-}
-
 #[test]
 fn prandtl_tresca_within_one_percent_and_vtk_reads_back() {
     let path = Path::new("configs/footing_tresca.toml");
     let scene = Scene::load(path).unwrap();
     let (n, summary, out) = nc(&scene, "tresca");
-    let exact = 2.0 + std::f64::consts::PI;
+    let prandtl = &reference().prandtl;
+    let exact = prandtl.n_c;
     let err = (n - exact) / exact;
     println!(
         "Tresca N_c = {n:.5} (exact {exact:.5}, error {:+.3} %)",
         100.0 * err
     );
-    assert!(err.abs() < 0.01, "N_c = {n}, error {:.3} %", 100.0 * err);
+    assert!(
+        err.abs() < 0.01,
+        "N_c = {n} against {exact} ({}): error {:.3} %",
+        prandtl.source,
+        100.0 * err
+    );
 
     // The VTK file loads in an independent reader with the expected counts.
     let vtu = out.join("particles_00001.vtu");
@@ -80,7 +66,7 @@ fn prandtl_tresca_within_one_percent_and_vtk_reads_back() {
 #[test]
 fn prandtl_tresca_error_shrinks_with_refinement() {
     let scene = Scene::load(Path::new("configs/footing_tresca.toml")).unwrap();
-    let exact = 2.0 + std::f64::consts::PI;
+    let exact = reference().prandtl.n_c;
     let mut errs = Vec::new();
     for (h, hf) in [(0.5, 0.08), (0.25, 0.02)] {
         let mut s = scene.clone();
@@ -101,13 +87,19 @@ fn prandtl_reissner_mc30_within_two_percent() {
     let mut scene = Scene::load(Path::new("configs/footing_mc30.toml")).unwrap();
     scene.output.vtk = false;
     let (n, _, _) = nc(&scene, "mc30");
-    let exact = nc_mc(30.0);
+    let table = &reference().prandtl_reissner;
+    let exact = table.n_c(scene.materials[0].friction_angle);
     let err = (n - exact) / exact;
     println!(
         "MC φ=30° N_c = {n:.4} (exact {exact:.4}, error {:+.3} %)",
         100.0 * err
     );
-    assert!(err.abs() < 0.02, "N_c = {n}, error {:.3} %", 100.0 * err);
+    assert!(
+        err.abs() < 0.02,
+        "N_c = {n} against {exact} ({}): error {:.3} %",
+        table.source,
+        100.0 * err
+    );
 }
 
 /// The pressure iteration with ψ = φ flows by the φ-cone itself (the
