@@ -9,7 +9,7 @@
 //!   pressure iteration with ψ = φ is the associated solution, and every
 //!   stress point's strain rate obeys the flow rule.
 //!
-//! - the Tresca error shrinks as the particles near the corners are refined.
+//! How the Tresca error falls with the spacing is `convergence.rs`.
 
 use crate::common::reference::reference;
 use crate::common::{fresh_dir, run_in_process};
@@ -61,25 +61,6 @@ fn prandtl_tresca_within_one_percent_and_vtk_reads_back() {
         .status()
         .expect("python3 runs");
     assert!(ok.success(), "independent VTK reader disagrees");
-}
-
-#[test]
-fn prandtl_tresca_error_shrinks_with_refinement() {
-    let scene = Scene::load(Path::new("configs/footing_tresca.toml")).unwrap();
-    let exact = reference().prandtl.n_c;
-    let mut errs = Vec::new();
-    for (h, hf) in [(0.5, 0.08), (0.25, 0.02)] {
-        let mut s = scene.clone();
-        s.output.vtk = false;
-        s.bodies[0].spacing = h;
-        for z in &mut s.bodies[0].refine {
-            z.spacing = hf;
-        }
-        let (n, _, _) = nc(&s, &format!("conv{hf}"));
-        errs.push(((n - exact) / exact).abs());
-    }
-    println!("errors {errs:?}");
-    assert!(errs[1] < errs[0], "error does not shrink: {errs:?}");
 }
 
 #[test]
