@@ -3,36 +3,16 @@
 //! body dropped on clay (the discrete energy budget closes every step, it
 //! comes to rest) and the alpha-shape never bridging a penetrator.
 
+use crate::common::reference::reference;
 use crate::common::*;
-use pfem::config::Shape;
+use pfem::config::{Scene, Shape};
 use pfem::record::StepRecord;
-use pfem::report::Summary;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 /// Runs `scene` with `--parts parts` into a fresh directory `name`.
 fn run(scene: &str, name: &str, parts: usize) -> PathBuf {
-    let out = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join("penetration")
-        .join(name);
-    let _ = std::fs::remove_dir_all(&out);
-    let o = Command::new(env!("CARGO_BIN_EXE_pfem"))
-        .args([
-            "run",
-            scene,
-            "--quiet",
-            "--parts",
-            &parts.to_string(),
-            "--out",
-        ])
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(
-        o.status.success(),
-        "{scene} --parts {parts}: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    let out = fresh_dir("penetration", name);
+    run_binary(Path::new(scene), &out, parts);
     out
 }
 
@@ -47,12 +27,7 @@ fn columns(dir: &Path, body: &str, fields: &[fn(&StepRecord, usize) -> f64]) -> 
         .collect()
 }
 
-fn summary(dir: &Path) -> Summary {
-    serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
-}
-
 const FOOTING: &str = "tests/scenes/footing_penetration_small.toml";
-const PRANDTL: f64 = 2.0 + std::f64::consts::PI;
 
 /// Smooth footing, B = 1, c = 1, pushed 6 × 0.02·B: the first step's
 /// resistance is Prandtl's (2 + π)·c·B within 2 %; after the first 0.05·B no
@@ -72,7 +47,8 @@ fn footing_penetration_starts_at_prandtl_and_stays_smooth() {
         ],
     );
     let (f, d, area, res) = (&c[0], &c[1], &c[2], &c[3]);
-    let first = f[0] / PRANDTL;
+    let prandtl = &reference().prandtl;
+    let first = f[0] / prandtl.n_c;
     eprintln!(
         "first contact F/(cB) = {} ({:+.3} %)",
         f[0],
@@ -80,8 +56,10 @@ fn footing_penetration_starts_at_prandtl_and_stays_smooth() {
     );
     assert!(
         (first - 1.0).abs() <= 0.02,
-        "first contact F/(cB) = {}",
-        f[0]
+        "first contact F/(cB) = {} against {} ({})",
+        f[0],
+        prandtl.n_c,
+        prandtl.source
     );
     for k in 1..f.len() {
         if -d[k] >= 0.05 {
@@ -100,7 +78,7 @@ fn footing_penetration_starts_at_prandtl_and_stays_smooth() {
     for (k, r) in res.iter().enumerate() {
         assert!(*r <= 1e-6, "step {}: power balance residual {r}", k + 1);
     }
-    let s = summary(&dir);
+    let s = read_summary(&dir);
     let p = s.penetration.as_ref().expect("penetration");
     assert_eq!(p.first_contact_factor, Some(f[0]));
     let png = std::fs::read(dir.join("force_displacement.png")).unwrap();
@@ -108,7 +86,7 @@ fn footing_penetration_starts_at_prandtl_and_stays_smooth() {
 }
 
 /// The same penetration on 3 in-process parts writes the same history
-/// (timing columns apart) and summary: contacts are found across parts.
+/// and summary, byte for byte: contacts are found across parts.
 #[test]
 fn footing_penetration_is_the_same_on_one_and_three_parts() {
     let one = run(FOOTING, "footing_p1", 1);
@@ -174,7 +152,7 @@ fn dropped_penetrator_energy_budget_closes_and_it_comes_to_rest() {
         );
     }
     eprintln!("worst energy residual {worst:e} over {steps} steps ({at_rest} at rest)");
-    let g = 9.81;
+    let g = -Scene::load(Path::new(DROPPED)).unwrap().gravity[1];
     assert!(
         (c[9][0] + g * c[11][0]).abs() < 1e-9,
         "first step V_y = {}",
@@ -184,7 +162,7 @@ fn dropped_penetrator_energy_budget_closes_and_it_comes_to_rest() {
     let vend = c[9][steps - 1].abs();
     assert!(vend < 0.05 * vmax, "final speed {vend} of {vmax}");
     assert!(c[10].iter().any(|f| *f > 0.0), "never touched the soil");
-    let s = summary(&dir);
+    let s = read_summary(&dir);
     let e = s
         .penetration
         .expect("penetration")
@@ -192,40 +170,6 @@ fn dropped_penetrator_energy_budget_closes_and_it_comes_to_rest() {
     assert!(e > 0.0, "embedment {e}");
     let three = run(DROPPED, "dropped3", 3);
     assert_history_equal(&dir, &three);
-}
-
-const PIPE_WEIGHT: &str = "tests/scenes/pipe_weight_small.toml";
-
-/// A rough pipe pushed 2.5·D into Tresca soil with weight (c/(γD) = 0.51):
-/// the walls of its trench fall in and soil closes over it, so the ray from
-/// its centre against the motion crosses soil (summary `soil_cover_behind`).
-/// The same scene without gravity keeps the trench open all the way down —
-/// nothing pulls the walls together in weightless soil — so that ray
-/// crosses no triangle at all.
-#[test]
-fn soil_closes_over_a_pipe_only_in_soil_with_weight() {
-    let heavy = run(PIPE_WEIGHT, "pipe_weight", 1);
-    let text = std::fs::read_to_string(PIPE_WEIGHT).unwrap();
-    let weightless = text.replace("gravity = [0.0, -9.81]", "gravity = [0.0, 0.0]");
-    assert_ne!(text, weightless);
-    let scene = Path::new(env!("CARGO_TARGET_TMPDIR")).join("pipe_weightless.toml");
-    std::fs::write(&scene, weightless).unwrap();
-    let light = run(scene.to_str().unwrap(), "pipe_weightless", 1);
-    let cover = |dir: &Path| {
-        let p = summary(dir).penetration.expect("penetration");
-        (p.soil_cover_behind_over_width, p.final_depth.unwrap())
-    };
-    let (c_heavy, d_heavy) = cover(&heavy);
-    let (c_light, d_light) = cover(&light);
-    eprintln!("soil over the pipe: {c_heavy:.3}·D at {d_heavy:.2}·D with weight, {c_light}·D at {d_light:.2}·D without");
-    // Both went deeper than 2·D, so the trench is deeper than the pipe.
-    assert!(
-        d_heavy > 2.0 && d_light > 2.0,
-        "depths {d_heavy}, {d_light}"
-    );
-    // Closed: at least a quarter of a diameter of soil above the pipe.
-    assert!(c_heavy > 0.25, "soil cover {c_heavy}·D with weight");
-    assert_eq!(c_light, 0.0, "soil over the pipe in weightless soil");
 }
 
 /// A hexagonal cloud with a circular hole (soil closed round a pipe):
@@ -312,52 +256,57 @@ fn velocity_table_drives_a_body_by_its_integral() {
 }
 
 /// A free square out of contact under gravity, an applied force and
-/// moment: V = V₀ + Δt·(g + F/M) and ω = ω₀ + Δt·M_a/I each step, with I
-/// the uniform square's M·(w² + h²)/12; the centroid moves by Δt·V and the
-/// angle by Δt·ω (backward Euler).
+/// moment (tests/scenes/free_spin.toml): V = V₀ + Δt·(g + F/M) and
+/// ω = ω₀ + Δt·M_a/I each step, with I the uniform square's M·(w² + h²)/12;
+/// the centroid moves by Δt·V and the angle by Δt·ω (backward Euler).
 #[test]
-#[allow(clippy::needless_range_loop)] // k indexes six columns and the step
 fn free_body_out_of_contact_follows_newton() {
-    let dir = run("tests/scenes/free_spin.toml", "spin", 1);
-    let c = columns(
-        &dir,
-        "box",
-        &[
-            |r, b| r.bodies[b].velocity[0],
-            |r, b| r.bodies[b].velocity[1],
-            |r, b| r.bodies[b].omega,
-            |r, b| r.bodies[b].angle,
-            |r, b| r.bodies[b].centroid[0],
-            |r, b| r.bodies[b].centroid[1],
-        ],
-    );
-    let (m, dt, g) = (100.0, 0.01, -9.81);
-    let inertia = m * (0.4f64.powi(2) * 2.0) / 12.0;
-    let (mut v, mut w, mut a, mut x) = ([0.1, 0.0], 0.5, 0.0, [0.0, 1.2]);
-    for k in 0..3 {
+    const SCENE: &str = "tests/scenes/free_spin.toml";
+    let scene = Scene::load(Path::new(SCENE)).unwrap();
+    let body = &scene.rigid_bodies[0];
+    let Shape::Rectangle { min, max } = body.shape else {
+        panic!("{SCENE}: the free body is not a rectangle")
+    };
+    assert_eq!(body.inertia, None, "{SCENE}: I must come from the shape");
+    let (m, dt, g) = (body.mass.unwrap(), scene.time.dt, scene.gravity);
+    let inertia = m * ((max[0] - min[0]).powi(2) + (max[1] - min[1]).powi(2)) / 12.0;
+    let dir = run(SCENE, "spin", 1);
+    let h = read_history(&dir.join("history.csv"));
+    let b = h.body(&body.name).unwrap();
+    assert_eq!(h.records.len(), scene.time.steps);
+    let (mut v, mut w) = (body.velocity, body.angular_velocity);
+    let (mut x, mut a) = ([0.5 * (min[0] + max[0]), 0.5 * (min[1] + max[1])], 0.0);
+    for r in &h.records {
+        let got = &r.bodies[b];
         // positions are at the start of the step
         assert!(
-            (c[3][k] - a).abs() < 1e-12
-                && (c[4][k] - x[0]).abs() < 1e-12
-                && (c[5][k] - x[1]).abs() < 1e-12,
-            "step {}",
-            k + 1
+            (got.angle - a).abs() < 1e-12
+                && (got.centroid[0] - x[0]).abs() < 1e-12
+                && (got.centroid[1] - x[1]).abs() < 1e-12,
+            "step {}: centroid {:?}, angle {} against {x:?}, {a}",
+            r.step,
+            got.centroid,
+            got.angle
         );
-        v = [v[0] + dt * 50.0 / m, v[1] + dt * g];
-        w += dt * 20.0 / inertia;
+        v = [
+            v[0] + dt * (g[0] + body.force[0] / m),
+            v[1] + dt * (g[1] + body.force[1] / m),
+        ];
+        w += dt * body.moment / inertia;
+        for k in 0..2 {
+            assert!(
+                (got.velocity[k] - v[k]).abs() < 1e-9,
+                "step {}: V {:?} against {v:?}",
+                r.step,
+                got.velocity
+            );
+        }
         assert!(
-            (c[0][k] - v[0]).abs() < 1e-9,
-            "step {}: vx {}",
-            k + 1,
-            c[0][k]
+            (got.omega - w).abs() < 1e-9,
+            "step {}: ω {} against {w}",
+            r.step,
+            got.omega
         );
-        assert!(
-            (c[1][k] - v[1]).abs() < 1e-9,
-            "step {}: vy {}",
-            k + 1,
-            c[1][k]
-        );
-        assert!((c[2][k] - w).abs() < 1e-9, "step {}: ω {}", k + 1, c[2][k]);
         a += dt * w;
         x = [x[0] + dt * v[0], x[1] + dt * v[1]];
     }

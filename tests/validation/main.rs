@@ -10,6 +10,8 @@
 #[path = "../common/mod.rs"]
 mod common;
 
+mod conservation;
 mod convergence;
 mod dynamics;
+mod granular;
 mod prandtl;
