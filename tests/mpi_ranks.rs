@@ -1,9 +1,12 @@
-//! Two MPI ranks (cargo feature `mpi`; needs `mpirun` on PATH, which
-//! `scripts/setup.sh` installs): `mpirun -n 2 pfem run` writes the same
-//! summary.json and history.csv (timing columns aside) as one process with
-//! two in-process parts and as one part; the `.pvtu` series opens in VTK's
-//! own reader with every particle once; a failure on one rank ends the job
-//! within seconds, naming the rank.
+//! Two MPI ranks (cargo feature `mpi`, `required-features` of this target;
+//! needs `mpirun` on PATH and python's `vtk`, which `PFEM_MPI=1
+//! scripts/setup.sh` installs): `mpirun -n 2 pfem run` writes the same
+//! summary.json and history.csv as one process with two in-process parts
+//! and as one part, byte for byte; the `.pvtu` series opens in VTK's own
+//! reader with every particle once; a failure on one rank ends the job
+//! within seconds, naming the rank. VTK's reader also assembles the
+//! hand-written pieces of tests/common/vtk_pieces.rs, whose structure
+//! tests/integration/output_vtk.rs checks without VTK.
 #![cfg(feature = "mpi")]
 
 mod common;
@@ -121,21 +124,12 @@ fn summary(d: &Path) -> serde_json::Value {
     serde_json::from_slice(&std::fs::read(d.join("summary.json")).unwrap()).unwrap()
 }
 
-/// The `.pvtu` of `step` read by VTK: every particle owned once, every
-/// element once.
-fn pvtu_has_every_particle(d: &Path, step: usize) {
-    let s = summary(d);
-    let (particles, elements) = (
-        s["particles"].as_u64().unwrap(),
-        s["elements"].as_u64().unwrap(),
-    );
-    let file = d.join(format!("particles_{step:05}.pvtu"));
+/// `scripts/read_vtk.py` on `file` with `args`, which must succeed.
+fn read_vtk(file: &Path, args: &[&str]) {
     let o = Command::new("python3")
         .arg("scripts/read_vtk.py")
-        .arg(&file)
-        .args(["--owned-points", &particles.to_string()])
-        .args(["--cells", &elements.to_string()])
-        .args(["--field", "velocity", "--field", "dissipation_density"])
+        .arg(file)
+        .args(args)
         .output()
         .unwrap();
     assert!(
@@ -146,8 +140,46 @@ fn pvtu_has_every_particle(d: &Path, step: usize) {
         String::from_utf8_lossy(&o.stdout),
         String::from_utf8_lossy(&o.stderr)
     );
+}
+
+/// The `.pvtu` of `step` read by VTK: every particle owned once, every
+/// element once.
+fn pvtu_has_every_particle(d: &Path, step: usize) {
+    let s = summary(d);
+    let (particles, elements) = (
+        s["particles"].as_u64().unwrap(),
+        s["elements"].as_u64().unwrap(),
+    );
+    let file = d.join(format!("particles_{step:05}.pvtu"));
+    read_vtk(
+        &file,
+        &[
+            "--owned-points",
+            &particles.to_string(),
+            "--cells",
+            &elements.to_string(),
+            "--field",
+            "velocity",
+            "--field",
+            "dissipation_density",
+        ],
+    );
     let series = std::fs::read_to_string(d.join("series.pvd")).unwrap();
     assert!(series.contains(&format!("file=\"particles_{step:05}.pvtu\"")));
+}
+
+/// Two pieces of a 12-point, 12-triangle mesh written by hand, points of
+/// the other piece marked `vtkGhostType = 1`: VTK's parallel reader
+/// assembles them with every point owned once and every triangle once.
+#[test]
+fn hand_written_pieces_assemble_in_vtks_reader() {
+    let d = dir("hand_written_pieces");
+    std::fs::create_dir_all(&d).unwrap();
+    let pvtu = common::vtk_pieces::write_two_pieces(&d);
+    read_vtk(
+        &pvtu,
+        &["--owned-points", "12", "--cells", "12", "--field", "id"],
+    );
 }
 
 #[test]

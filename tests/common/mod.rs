@@ -5,6 +5,7 @@
 #![allow(dead_code)]
 
 pub mod reference;
+pub mod vtk_pieces;
 
 use pfem::config::Scene;
 use pfem::driver::{run, RunOptions};

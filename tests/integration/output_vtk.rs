@@ -1,9 +1,11 @@
-//! Integration tests for `pfem::output`: VTK files re-read by vtkio and (when
-//! installed) by meshio through `scripts/read_vtk.py`; `.pvd`, CSV, JSON and
-//! chart files checked byte for byte or value for value.
+//! `pfem::output`'s VTK files read back by vtkio and by meshio, an
+//! independent reader, through `scripts/read_vtk.py`: linear and quadratic
+//! meshes, rigid outlines, parallel pieces; errors that write nothing; the
+//! atomic replacement of a file.
 
+use crate::common::fresh_dir;
+use crate::common::vtk_pieces::{grid, write_two_pieces};
 use pfem::output::*;
-use pfem::record::{BodyRecord, EnergyRecord, StepRecord};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use vtkio::model::{
@@ -11,31 +13,10 @@ use vtkio::model::{
 };
 
 /// A fresh, empty directory for one test.
-fn test_dir(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join("output_vtk")
-        .join(name);
-    let _ = std::fs::remove_dir_all(&dir);
+pub fn test_dir(name: &str) -> PathBuf {
+    let dir = fresh_dir("output", name);
     std::fs::create_dir_all(&dir).unwrap();
     dir
-}
-
-/// A 4 × 3 lattice of points on [0, 3] × [0, 2] and its 12 triangles
-/// (2 per unit square).
-fn grid() -> (Vec<[f64; 2]>, Vec<[u32; 3]>) {
-    let (nx, ny) = (4u32, 3u32);
-    let points = (0..ny)
-        .flat_map(|j| (0..nx).map(move |i| [f64::from(i), 0.5 * f64::from(j) + 0.1]))
-        .collect();
-    let mut tris = Vec::new();
-    for j in 0..ny - 1 {
-        for i in 0..nx - 1 {
-            let a = j * nx + i;
-            tris.push([a, a + 1, a + nx + 1]);
-            tris.push([a, a + nx + 1, a + nx]);
-        }
-    }
-    (points, tris)
 }
 
 fn only_piece(vtk: Vtk) -> UnstructuredGridPiece {
@@ -65,19 +46,20 @@ fn array(attrs: &[Attribute], name: &str) -> (usize, Vec<f64>) {
     )
 }
 
-/// Runs `scripts/read_vtk.py` when meshio (or vtk) is importable; returns
-/// whether it ran.
-fn check_with_python(file: &Path, points: usize, cells: usize, fields: &[&str]) -> bool {
-    let has_reader = ["import meshio", "import vtk"].iter().any(|code| {
-        Command::new("python3")
-            .args(["-c", code])
-            .output()
-            .is_ok_and(|o| o.status.success())
-    });
-    if !has_reader {
-        eprintln!("NOTE: neither meshio nor vtk importable by python3: skipping the independent read of {}", file.display());
-        return false;
-    }
+/// Reads `file` with meshio, an independent VTK reader, through
+/// `scripts/read_vtk.py`: it must find `points` points, `cells` cells and
+/// every one of `fields`. meshio is required (scripts/setup.sh installs it):
+/// without it the test fails rather than skip the independent read.
+fn check_with_meshio(file: &Path, points: usize, cells: usize, fields: &[&str]) {
+    let meshio = Command::new("python3")
+        .args(["-c", "import meshio"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    assert!(
+        meshio,
+        "python3 cannot import meshio, the independent reader of {}: run scripts/setup.sh",
+        file.display()
+    );
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/read_vtk.py");
     let mut cmd = Command::new("python3");
     cmd.arg(script).arg(file).args([
@@ -98,10 +80,14 @@ fn check_with_python(file: &Path, points: usize, cells: usize, fields: &[&str]) 
         "read_vtk.py failed on {}:\n{stdout}{stderr}",
         file.display()
     );
-    true
+    assert!(
+        stdout.contains("read with meshio"),
+        "read_vtk.py did not use meshio:\n{stdout}"
+    );
 }
 
-fn no_tmp_left(dir: &Path) {
+/// No `*.tmp` file is left in `dir`.
+pub fn no_tmp_left(dir: &Path) {
     for e in std::fs::read_dir(dir).unwrap() {
         let name = e.unwrap().file_name().to_string_lossy().to_string();
         assert!(
@@ -171,7 +157,7 @@ fn linear_mesh_round_trips_through_vtkio_and_meshio() {
         assert_eq!(array(&piece.data.cell, "stress"), (3, stress.clone()));
         assert_eq!(array(&piece.data.cell, "body"), (1, body.clone()));
 
-        check_with_python(&path, 12, 12, &["velocity", "stress", "body"]);
+        check_with_meshio(&path, 12, 12, &["velocity", "stress", "body"]);
     }
     let pvd = dir.join("series.pvd");
     series.write(&pvd).unwrap();
@@ -226,7 +212,7 @@ fn quadratic_mesh_round_trips() {
     assert_eq!(piece.num_points(), 9);
     assert_eq!(piece.cells.types, vec![CellType::QuadraticTriangle; 2]);
     assert_eq!(array(&piece.data.point, "speed"), (1, speed));
-    check_with_python(&path, 9, 2, &["speed"]);
+    check_with_meshio(&path, 9, 2, &["speed"]);
     no_tmp_left(&dir);
 }
 
@@ -257,7 +243,7 @@ fn rigid_outlines_are_polygons() {
         other => panic!("{other:?}"),
     }
     assert_eq!(array(&piece.data.cell, "force"), (2, force.to_vec()));
-    check_with_python(&path, 7, 2, &["force"]);
+    check_with_meshio(&path, 7, 2, &["force"]);
 
     let bad = vec![vec![[0.0, 0.0], [1.0, 0.0], [0.0, 0.0]]];
     let err = write_polylines_vtu(&dir.join("bad.vtu"), &bad, &[]).unwrap_err();
@@ -356,6 +342,10 @@ fn mismatched_field_length_is_an_error_and_writes_nothing() {
     no_tmp_left(&dir);
 }
 
+/// Files are replaced atomically through `tmp_path`: the new content
+/// replaces the old, and a write that fails — before the temporary file
+/// (invalid data), or after it, when the rename onto the target fails —
+/// leaves what was there and no temporary behind.
 #[test]
 fn atomic_write_replaces_and_leaves_no_tmp() {
     let dir = test_dir("atomic");
@@ -371,307 +361,73 @@ fn atomic_write_replaces_and_leaves_no_tmp() {
     write_json_atomic(&json, &serde_json::json!({"a": 1})).unwrap();
     write_json_atomic(&json, &serde_json::json!({"a": 2})).unwrap();
     assert!(std::fs::read_to_string(&json).unwrap().contains('2'));
-    // A failed write leaves the old file and no temporary behind.
+    // Invalid data over an existing file: the old file is untouched.
+    let before = std::fs::read(&path).unwrap();
+    let err = write_mesh_vtu(&path, &points, &[[0, 1, 12]], &[], &[], false).unwrap_err();
+    assert!(matches!(err, OutputError::PointIndex { .. }), "{err}");
+    assert_eq!(
+        std::fs::read(&path).unwrap(),
+        before,
+        "the old file changed"
+    );
+    // The temporary is written, but the rename fails: a directory is in the
+    // way. The temporary is removed and the directory left as it was.
+    let blocked = dir.join("blocked.vtu");
+    std::fs::create_dir_all(blocked.join("in_the_way")).unwrap();
+    let err = write_mesh_vtu(&blocked, &points, &tris, &[], &[], false).unwrap_err();
+    assert!(matches!(err, OutputError::Io { .. }), "{err}");
+    assert!(blocked.join("in_the_way").is_dir());
+    assert!(
+        !tmp_path(&blocked).exists(),
+        "temporary left after a failed rename"
+    );
+    // The temporary cannot be created: an I/O error, nothing written.
     let missing = dir.join("no_such_dir").join("x.vtu");
     let err = write_mesh_vtu(&missing, &points, &tris, &[], &[], false).unwrap_err();
     assert!(matches!(err, OutputError::Io { .. }), "{err}");
+    assert!(!dir.join("no_such_dir").exists());
     no_tmp_left(&dir);
 }
 
-#[test]
-fn pvd_escapes_names_and_rejects_non_finite_times() {
-    let dir = test_dir("pvd");
-    let mut s = Series::new();
-    s.push(1e-7, "a&b.vtu");
-    s.push_part(123456.5, "bodies_\"1\".vtu", 1);
-    let text = s.to_xml(&dir.join("s.pvd")).unwrap();
-    assert!(
-        text.contains("timestep=\"0.0000001\" group=\"\" part=\"0\" file=\"a&amp;b.vtu\""),
-        "{text}"
-    );
-    assert!(
-        text.contains(
-            "timestep=\"123456.5\" group=\"\" part=\"1\" file=\"bodies_&quot;1&quot;.vtu\""
-        ),
-        "{text}"
-    );
-    s.push(f64::NAN, "x.vtu");
-    let err = s.write(&dir.join("s.pvd")).unwrap_err();
-    assert!(matches!(err, OutputError::InvalidData { .. }), "{err}");
-    assert!(!dir.join("s.pvd").exists());
-}
-
-#[test]
-fn history_csv_round_trips_exactly() {
-    let dir = test_dir("history");
-    let path = dir.join("history.csv");
-    let reals = [
-        1.0 / 3.0,
-        1e-300,
-        f64::MAX,
-        0.1 + 0.2,
-        f64::MIN_POSITIVE,
-        -2.5e-17,
-        1e21,
-        -0.0,
-        6.02214076e23,
-    ];
-    // Record k carries the extreme values in rotation through every field.
-    let record = |k: usize| {
-        let v = |i: usize| reals[(k + i) % reals.len()];
-        StepRecord {
-            step: k + 1,
-            time: v(0),
-            dt: v(1),
-            retries: k as u32,
-            particles: 100 + k,
-            elements: 200 + k,
-            area: v(2),
-            kinetic_energy: v(3),
-            ipm_iterations: 17,
-            pressure_iterations: 1,
-            pressure_change: v(4),
-            bodies: vec![BodyRecord {
-                x: [v(5), v(6)],
-                force: [v(7), v(8)],
-                centroid: [v(0), v(1)],
-                displacement: [v(2), v(3)],
-                velocity: [v(4), v(5)],
-                omega: v(6),
-                angle: v(7),
-                moment: v(8),
-            }],
-            energy: EnergyRecord {
-                residual: v(1),
-                misfit: v(2),
-                ..EnergyRecord::default()
-            },
-        }
-    };
-    let names = vec!["footing".to_string()];
-    let mut h = History::create(&path, &names).unwrap();
-    let written: Vec<StepRecord> = (0..reals.len()).map(record).collect();
-    for r in &written {
-        h.push(r).unwrap();
-    }
-    let mut wrong = record(0);
-    wrong.bodies.clear();
-    let err = h.push(&wrong).unwrap_err();
-    assert!(
-        matches!(
-            err,
-            OutputError::ColumnCount {
-                expected: 35,
-                found: 22,
-                ..
-            }
-        ),
-        "{err}"
-    );
-    assert_eq!(h.rows(), reals.len());
-    // Flushed per row: readable while `h` is still open, bit for bit.
-    let back = HistoryFile::read(&path).unwrap();
-    assert_eq!(back.bodies, names);
-    let bits = |r: &StepRecord| -> Vec<u64> {
-        let mut v = vec![r.time, r.dt, r.area, r.kinetic_energy, r.pressure_change];
-        let b = &r.bodies[0];
-        v.extend(
-            b.x.iter()
-                .chain(&b.force)
-                .chain(&b.centroid)
-                .chain(&b.displacement),
-        );
-        v.extend(b.velocity.iter().chain(&[b.omega, b.angle, b.moment]));
-        v.extend([r.energy.residual, r.energy.misfit]);
-        v.iter().map(|x| x.to_bits()).collect()
-    };
-    assert_eq!(back.records, written);
-    for (got, want) in back.records.iter().zip(&written) {
-        assert_eq!(bits(got), bits(want));
-    }
-    let text = std::fs::read_to_string(&path).unwrap();
-    assert!(text.starts_with("step,time,dt,retries,particles,elements,area,kinetic_energy,"));
-    assert!(text.contains(",footing_x,footing_y,footing_fx,"));
-    assert!(
-        !text.lines().skip(1).any(|l| l.contains('e')),
-        "values must be written without exponents: {text}"
-    );
-    drop(h);
-    for bad in ["a,b", "a\"b", "line\nbreak"] {
-        assert!(matches!(
-            History::create(&path, &[bad.to_string()]),
-            Err(OutputError::InvalidData { .. })
-        ));
-    }
-}
-
-#[test]
-fn summary_json_is_pretty_with_trailing_newline() {
-    let dir = test_dir("summary");
-    let path = dir.join("summary.json");
-    let v = serde_json::json!({"limit_load_factor": 5.14, "runout": 0.25, "wall_s": 1.5});
-    write_json_atomic(&path, &v).unwrap();
-    let text = std::fs::read_to_string(&path).unwrap();
-    assert!(text.ends_with("}\n"));
-    assert!(text.contains("\n  \"runout\": 0.25"));
-    assert_eq!(serde_json::from_str::<serde_json::Value>(&text).unwrap(), v);
-    no_tmp_left(&dir);
-}
-
-#[test]
-fn charts_have_the_right_format_and_size() {
-    let dir = test_dir("chart");
-    let series = [
-        Series2 {
-            name: "T6".into(),
-            points: vec![(200.0, 0.05), (800.0, 0.02), (3200.0, 0.008)],
-        },
-        Series2 {
-            name: "T3 crossed".into(),
-            points: vec![(200.0, 0.06), (800.0, 0.03), (3200.0, 0.01)],
-        },
-    ];
-    let png = dir.join("convergence.png");
-    let text = line_chart(
-        &png,
-        "Prandtl footing",
-        "elements",
-        "relative error",
-        &series,
-        true,
-        true,
-    )
-    .unwrap();
-    eprintln!("chart text: {text:?}");
-    let bytes = std::fs::read(&png).unwrap();
-    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
-    assert_eq!(&bytes[12..16], b"IHDR");
-    let width = u32::from_be_bytes(bytes[16..20].try_into().unwrap());
-    let height = u32::from_be_bytes(bytes[20..24].try_into().unwrap());
-    assert_eq!((width, height), (1000, 700));
-    if Path::new("/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf").is_file() {
-        assert!(matches!(text, ChartText::Drawn { .. }), "{text:?}");
-    }
-
-    let svg = dir.join("history.SVG");
-    line_chart(&svg, "energy", "time", "E", &series, false, false).unwrap();
-    let s = std::fs::read_to_string(&svg).unwrap();
-    assert!(
-        s.starts_with("<svg") && s.contains("width=\"1000\"") && s.contains("height=\"700\""),
-        "{}",
-        &s[..200]
-    );
-    line_chart(&dir.join("empty.png"), "empty", "x", "y", &[], false, true).unwrap();
-
-    let bad = [Series2 {
-        name: "drop".into(),
-        points: vec![(1.0, 1.0), (2.0, 0.0)],
-    }];
-    let err = line_chart(&dir.join("bad.png"), "t", "x", "y", &bad, false, true).unwrap_err();
-    match &err {
-        OutputError::LogAxis { series, axis, .. } => {
-            assert_eq!((series.as_str(), *axis), ("drop", "y"))
-        }
-        other => panic!("expected LogAxis, got {other:?}"),
-    }
-    assert!(err.to_string().contains("drop"), "{err}");
-    let nan = [Series2 {
-        name: "n".into(),
-        points: vec![(f64::NAN, 1.0)],
-    }];
-    assert!(matches!(
-        line_chart(&dir.join("nan.png"), "t", "x", "y", &nan, false, false),
-        Err(OutputError::InvalidData { .. })
-    ));
-    assert!(matches!(
-        line_chart(&dir.join("c.jpg"), "t", "x", "y", &series, false, false),
-        Err(OutputError::InvalidData { .. })
-    ));
-    assert!(!dir.join("bad.png").exists());
-    no_tmp_left(&dir);
-}
-
-/// A mesh split in two pieces plus the `.pvtu` naming them: each piece holds
-/// its triangles and their points, points owned by the other piece marked
-/// `vtkGhostType = 1` (written as UInt8); VTK's parallel reader assembles
-/// the pieces with every point owned once.
+/// A mesh split in two pieces plus the `.pvtu` naming them
+/// (tests/common/vtk_pieces.rs): each piece holds its triangles and their
+/// points, points owned by the other piece marked `vtkGhostType = 1`,
+/// written as UInt8, and the `.pvtu` names both pieces and declares the
+/// arrays. VTK's own parallel reader assembles the same pieces with every
+/// point owned once in tests/mpi_ranks.rs, where python's vtk is installed.
 #[test]
 fn parallel_pieces_and_pvtu() {
     let dir = test_dir("pvtu");
-    let (points, tris) = grid();
-    // Piece k owns triangles k·6 .. k·6 + 6 and the points of rows ≤ k.
-    let owner = |i: u32| if i < 8 { 0 } else { 1 };
-    let mut names: Vec<String> = Vec::new();
-    for k in 0..2u32 {
-        let mine: Vec<[u32; 3]> = tris[(6 * k as usize)..(6 * k as usize + 6)].to_vec();
-        let mut used: Vec<u32> = mine.iter().flatten().copied().collect();
-        used.extend((0..points.len() as u32).filter(|&i| owner(i) == k));
-        used.sort_unstable();
-        used.dedup();
-        let local = |g: u32| used.binary_search(&g).unwrap() as u32;
-        let pts: Vec<[f64; 2]> = used.iter().map(|&g| points[g as usize]).collect();
-        let cells: Vec<[u32; 3]> = mine.iter().map(|t| t.map(local)).collect();
-        let ghost: Vec<f64> = used
-            .iter()
-            .map(|&g| if owner(g) == k { 0.0 } else { 1.0 })
-            .collect();
-        let id: Vec<f64> = used.iter().map(|&g| f64::from(g)).collect();
-        let fields = [
-            Field {
-                name: "id",
-                components: 1,
-                data: &id,
-            },
-            Field {
-                name: GHOST_TYPE,
-                components: 1,
-                data: &ghost,
-            },
-        ];
-        let name = format!("piece_{k}.vtu");
-        write_mesh_vtu(&dir.join(&name), &pts, &cells, &fields, &[], false).unwrap();
-        let text = std::fs::read_to_string(dir.join(&name)).unwrap();
+    let pvtu = write_two_pieces(&dir);
+    for name in ["piece_0.vtu", "piece_1.vtu"] {
+        let text = std::fs::read_to_string(dir.join(name)).unwrap();
         assert!(
             text.contains("<DataArray type=\"UInt8\" Name=\"vtkGhostType\""),
             "ghost array type in {name}"
         );
-        if k == 1 {
-            write_pvtu(
-                &dir.join("all.pvtu"),
-                &[names[0].clone(), name.clone()],
-                &fields,
-                &[],
-            )
-            .unwrap();
+        let piece = only_piece(Vtk::import(dir.join(name)).unwrap());
+        let ghost: Vec<u8> = piece
+            .data
+            .point
+            .iter()
+            .find_map(|a| match a {
+                Attribute::DataArray(d) if d.name == GHOST_TYPE => d.data.clone().into_vec(),
+                _ => None,
+            })
+            .expect("a UInt8 vtkGhostType array");
+        let (_, id) = array(&piece.data.point, "id");
+        // Piece 0 owns the points of ids below 8, piece 1 the others.
+        let first = name == "piece_0.vtu";
+        for (g, i) in ghost.iter().zip(&id) {
+            let owned_here = (*i < 8.0) == first;
+            assert_eq!(*g, u8::from(!owned_here), "{name}: point {i}");
         }
-        names.push(name);
     }
-    let text = std::fs::read_to_string(dir.join("all.pvtu")).unwrap();
+    let text = std::fs::read_to_string(&pvtu).unwrap();
     assert!(text.contains("type=\"PUnstructuredGrid\""));
     assert!(text.contains("<Piece Source=\"piece_0.vtu\"/>"));
     assert!(text.contains("<Piece Source=\"piece_1.vtu\"/>"));
     assert!(text.contains("<PDataArray type=\"UInt8\" Name=\"vtkGhostType\""));
     assert!(write_pvtu(&dir.join("none.pvtu"), &[], &[], &[]).is_err());
     no_tmp_left(&dir);
-    let has_vtk = Command::new("python3")
-        .args(["-c", "import vtk"])
-        .output()
-        .is_ok_and(|o| o.status.success());
-    if !has_vtk {
-        eprintln!("NOTE: python3 cannot import vtk (PFEM_MPI=1 scripts/setup.sh installs it): skipping VTK's read of all.pvtu");
-        return;
-    }
-    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/read_vtk.py");
-    let out = Command::new("python3")
-        .arg(script)
-        .arg(dir.join("all.pvtu"))
-        .args(["--owned-points", "12", "--cells", "12", "--field", "id"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
 }
