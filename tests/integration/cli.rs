@@ -69,8 +69,7 @@ fn check_rejects_every_bad_scene_with_exit_2_naming_file_and_key() {
 
 #[test]
 fn run_on_a_bad_scene_writes_nothing() {
-    let tmp = std::env::temp_dir().join(format!("pfem-cli-bad-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&tmp);
+    let tmp = crate::common::fresh_dir("cli", "bad_scenes");
     for path in bad_scenes() {
         let out_dir = tmp.join(path.file_stem().unwrap());
         let out = pfem()

@@ -95,7 +95,16 @@ fn shipped_and_test_scenes_load_and_validate() {
 #[test]
 fn every_bad_scene_is_listed_and_fails_at_its_key() {
     let files = scenes_in("tests/bad_scenes");
-    assert!(files.len() >= BAD.len());
+    let stems: Vec<&str> = files
+        .iter()
+        .map(|p| p.file_stem().and_then(|s| s.to_str()).unwrap_or(""))
+        .collect();
+    for (name, _) in BAD {
+        assert!(
+            stems.contains(name),
+            "BAD lists {name}, but tests/bad_scenes/{name}.toml is missing"
+        );
+    }
     for path in &files {
         let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("");
         let Some((_, key)) = BAD.iter().find(|(name, _)| *name == stem) else {

@@ -4,8 +4,8 @@
 //! and floor). Before the fix the pair grew to ±270 kN against a column
 //! weight of 520 N.
 
+use crate::common::{fresh_dir, read_history, run_in_process};
 use pfem::config::Scene;
-use pfem::driver::{run, RunOptions};
 use std::path::Path;
 
 #[test]
@@ -14,21 +14,9 @@ fn smooth_wall_force_is_normal_and_no_force_pair_builds_up() {
     let mut scene = Scene::load(path).unwrap();
     scene.output.vtk = false;
     scene.output.checkpoint_every = 0;
-    let out = std::env::temp_dir().join(format!("pfem-contact-forces-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&out);
-    run(
-        &scene,
-        path,
-        &RunOptions {
-            out: out.clone(),
-            parts: 1,
-            progress: false,
-            resume: false,
-        },
-        &pfem::parallel::Serial,
-    )
-    .unwrap();
-    let history = pfem::output::HistoryFile::read(&out.join("history.csv")).unwrap();
+    let out = fresh_dir("contact_forces", "column_tiny");
+    run_in_process(&scene, &out, 1);
+    let history = read_history(&out.join("history.csv"));
     let (wall, floor) = (
         history.body("wall").unwrap(),
         history.body("floor").unwrap(),
@@ -38,7 +26,8 @@ fn smooth_wall_force_is_normal_and_no_force_pair_builds_up() {
         pfem::config::Shape::Rectangle { min, max } => (min, max),
         _ => unreachable!(),
     };
-    let weight = scene.materials[0].density * 9.81 * (hi[0] - lo[0]) * (hi[1] - lo[1]);
+    let weight =
+        scene.materials[0].density * scene.gravity[1].abs() * (hi[0] - lo[0]) * (hi[1] - lo[1]);
     let mut rows = 0;
     for r in &history.records {
         let (w, f) = (r.bodies[wall].force, r.bodies[floor].force);

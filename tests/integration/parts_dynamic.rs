@@ -1,14 +1,12 @@
 //! Decomposition independence of a dynamic run: the tiny granular column
-//! with `--parts 1`, `2` and `3` writes the same summary.json and VTK files
-//! byte for byte and the same history.csv except the wall-clock timing
-//! columns; two runs with the same parts are byte-identical. The same holds
-//! for the column with non-associated flow (ψ = 0), whose pressure
-//! iteration re-solves each step with a lagged pressure gathered from the
-//! parts' elements.
+//! with `--parts 1`, `2` and `3` writes the same summary.json, history.csv
+//! and VTK files byte for byte, and two runs with the same parts are
+//! byte-identical. The same holds for the column with non-associated flow
+//! (ψ = 0), whose pressure iteration re-solves each step with a lagged
+//! pressure gathered from the parts' elements.
 
 use crate::common::*;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 use std::time::Instant;
 
 const SCENE: &str = "tests/scenes/column_tiny.toml";
@@ -24,27 +22,9 @@ fn run(name: &str, parts: usize) -> PathBuf {
 
 /// Runs `scene` with `--parts parts` into a fresh directory named `name`.
 fn run_scene(scene: &str, name: &str, parts: usize) -> PathBuf {
-    let out = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join("parts_dynamic")
-        .join(name);
-    let _ = std::fs::remove_dir_all(&out);
+    let out = fresh_dir("parts_dynamic", name);
     let t = Instant::now();
-    let o = Command::new(env!("CARGO_BIN_EXE_pfem"))
-        .arg("run")
-        .arg(scene)
-        .arg("--out")
-        .arg(&out)
-        .arg("--parts")
-        .arg(parts.to_string())
-        .arg("--quiet")
-        .output()
-        .unwrap();
-    assert!(
-        o.status.success(),
-        "--parts {parts}: {:?}\n{}",
-        o.status,
-        String::from_utf8_lossy(&o.stderr)
-    );
+    run_binary(Path::new(scene), &out, parts);
     eprintln!(
         "{name}: --parts {parts} in {:.2} s",
         t.elapsed().as_secs_f64()

@@ -1,7 +1,7 @@
 //! Checkpoint and `--resume`: a run killed with SIGKILL and resumed from its
 //! latest checkpoint writes exactly what an uninterrupted run writes
-//! (summary.json, every VTK file and series.pvd byte for byte; history.csv
-//! except the wall-clock timing columns).
+//! (summary.json, history.csv, every VTK file and series.pvd byte for byte;
+//! the wall-clock seconds are in timings.csv and timings.json, not compared).
 
 use crate::common::*;
 use std::path::{Path, PathBuf};
@@ -19,11 +19,8 @@ fn pfem() -> Command {
 }
 
 /// A fresh, empty directory for one test (removed first if left over).
-fn fresh_dir(name: &str) -> PathBuf {
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join("resume")
-        .join(name);
-    let _ = std::fs::remove_dir_all(&d);
+fn empty_dir(name: &str) -> PathBuf {
+    let d = fresh_dir("resume", name);
     std::fs::create_dir_all(&d).unwrap();
     d
 }
@@ -82,12 +79,11 @@ fn resume(scene: &Path, dir: &Path) {
     );
 }
 
-/// Complete data rows of a history.csv (a row being written is not counted).
+/// Rows of the history.csv of a run in progress: 0 while the file is
+/// missing or cannot be read as a history (the driver flushes whole rows,
+/// but the header may not be there yet).
 fn history_rows(path: &Path) -> usize {
-    match std::fs::read(path) {
-        Ok(b) => b.iter().filter(|&&c| c == b'\n').count().saturating_sub(1),
-        Err(_) => 0,
-    }
+    pfem::output::HistoryFile::read(path).map_or(0, |h| h.records.len())
 }
 
 /// How a run into `out` was stopped.
@@ -140,8 +136,9 @@ fn run_and_kill(scene: &Path, out: &Path, min_rows: usize) -> Killed {
         use std::os::unix::process::ExitStatusExt;
         assert_eq!(status.signal(), Some(9), "not ended by SIGKILL: {status:?}");
     }
+    // Killed: history.csv must still read back whole.
     Killed::At {
-        rows: history_rows(&hist),
+        rows: read_history(&hist).records.len(),
     }
 }
 
@@ -156,8 +153,8 @@ fn vtu_files(dir: &Path) -> Vec<String> {
     v
 }
 
-/// Everything a run writes, except timings.json and the wall-clock columns,
-/// is the same in `a` and `b`.
+/// Everything a run writes, except timings.csv and timings.json, is the
+/// same in `a` and `b`.
 fn assert_same_outputs(a: &Path, b: &Path, steps: usize) {
     assert_summary_equal(a, b);
     let files = vtu_files(a);
@@ -169,7 +166,7 @@ fn assert_same_outputs(a: &Path, b: &Path, steps: usize) {
     }
     assert_same_bytes(&a.join("series.pvd"), &b.join("series.pvd"));
     assert_history_equal(a, b);
-    assert_eq!(history_rows(&b.join("history.csv")), steps);
+    assert_eq!(read_history(&b.join("history.csv")).records.len(), steps);
 }
 
 /// Kills a run once history.csv has `rows_past_checkpoint(steps)` rows
@@ -177,7 +174,7 @@ fn assert_same_outputs(a: &Path, b: &Path, steps: usize) {
 /// uninterrupted run. When the run finishes before it can be killed, the
 /// whole check is repeated on a longer run.
 fn kill_resume_compare(name: &str, min_rows: impl Fn(usize) -> usize) {
-    let dir = fresh_dir(name);
+    let dir = empty_dir(name);
     for steps in [SCENE_STEPS, 4 * SCENE_STEPS, 16 * SCENE_STEPS] {
         let scene = scene_with_steps(steps, &dir);
         let b = dir.join(format!("b_{steps}"));
@@ -245,7 +242,7 @@ fn killed_between_checkpoints_resumes_to_identical_output() {
 /// after that checkpoint and writes the same files again.
 #[test]
 fn resuming_a_finished_run_rewrites_identical_output() {
-    let dir = fresh_dir("finished");
+    let dir = empty_dir("finished");
     let scene = PathBuf::from(SCENE);
     let a = dir.join("a");
     let b = dir.join("b");
@@ -286,7 +283,7 @@ fn assert_resume_fails(d: &Path) {
 
 #[test]
 fn resume_without_checkpoint_fails_naming_checkpoint_json() {
-    let dir = fresh_dir("no_checkpoint");
+    let dir = empty_dir("no_checkpoint");
     for d in [dir.clone(), dir.join("does_not_exist")] {
         assert_resume_fails(&d);
     }
@@ -294,7 +291,7 @@ fn resume_without_checkpoint_fails_naming_checkpoint_json() {
 
 #[test]
 fn resume_with_corrupt_checkpoint_fails_naming_checkpoint_json() {
-    let dir = fresh_dir("corrupt_checkpoint");
+    let dir = empty_dir("corrupt_checkpoint");
     std::fs::write(dir.join("checkpoint.json"), "{\"state\": 1").unwrap();
     assert_resume_fails(&dir);
 }
