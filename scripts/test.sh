@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
-# Sets up a fresh machine (OpenMPI included) and runs the whole test suite
-# (unit, integration, validation) in release mode: first everything built
-# without MPI, then the two-rank tests with the `mpi` feature
-# (`mpirun -n 2` against one process; tests/mpi_ranks.rs).
+# Sets up a fresh machine (OpenMPI and python's vtk included) and runs the
+# whole test suite in release mode: first everything built without MPI —
+# the unit tests, then the test binaries tests/integration (the code's own
+# promises), tests/validation (published values, each test under about a
+# minute) and tests/validation_long (the runs of a minute or more) — then the
+# two-rank tests with the `mpi` feature (`mpirun -n 2` against one process;
+# tests/mpi_ranks.rs, which Cargo builds only with that feature).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PFEM_MPI=1 scripts/setup.sh
