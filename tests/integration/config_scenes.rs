@@ -81,6 +81,7 @@ const BAD: &[(&str, &str)] = &[
 fn shipped_and_test_scenes_load_and_validate() {
     let configs = scenes_in("configs");
     let tests = scenes_in("tests/scenes");
+    assert!(!configs.is_empty(), "no scene in configs/");
     assert!(
         tests.iter().any(|p| p.ends_with("footing_small.toml")),
         "tests/scenes/footing_small.toml is missing"
@@ -242,6 +243,11 @@ fn inline_faults_name_their_keys() {
 #[test]
 fn a_circle_footing_resting_on_the_soil_is_valid() {
     let rigid = "shape = { rectangle = { min = [-0.5, 0.0], max = [0.5, 0.1] } }";
+    assert_eq!(
+        footing().matches(rigid).count(),
+        1,
+        "`{rigid}` must occur once"
+    );
     let text = footing().replace(
         rigid,
         "shape = { circle = { center = [0.0, 0.5], radius = 0.5 } }",
