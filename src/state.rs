@@ -20,9 +20,10 @@ pub struct State {
     pub time: f64,
     /// Steps done.
     pub step: usize,
-    /// Mean stress at each particle at the end of the last step (tension
-    /// positive): the lagged pressure of non-associated materials.
-    pub pressure: Vec<f64>,
+    /// Mean in-plane stress `(σx + σy)/2` at each particle at the end of the
+    /// last step, tension positive (the VTK's `pressure` is its negative):
+    /// what non-associated materials lag their strength from.
+    pub mean_stress: Vec<f64>,
     /// Nominal spacing of each particle (its body's spacing function at its
     /// initial position): the yardstick of the step-size control and of the
     /// alpha shape.
@@ -55,7 +56,7 @@ impl State {
             })
             .collect();
         State {
-            pressure: vec![0.0; particles.len()],
+            mean_stress: vec![0.0; particles.len()],
             plastic_strain: vec![0.0; particles.len()],
             spacing,
             particles,

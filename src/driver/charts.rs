@@ -1,7 +1,7 @@
 //! `force_displacement.png`: every moving rigid body's resistance against
 //! its displacement along its motion.
 
-use crate::output::{line_chart, ChartText, OutputError, Series2};
+use crate::output::{line_chart, ChartText, Curve, OutputError};
 use crate::report::PenetrationCurve;
 use std::path::Path;
 
@@ -24,11 +24,11 @@ pub fn force_displacement_chart(
             (1.0, 1.0)
         }
     };
-    let series: Vec<Series2> = curves
+    let series: Vec<Curve> = curves
         .iter()
         .map(|k| {
             let (l, f) = norm(k);
-            Series2 {
+            Curve {
                 name: k.name.clone(),
                 points: k
                     .depth

@@ -20,7 +20,7 @@ pub const CHART_SIZE: (u32, u32) = (1000, 700);
 
 /// One named curve: `(x, y)` points drawn in the given order.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Series2 {
+pub struct Curve {
     /// Legend entry.
     pub name: String,
     /// The curve's points.
@@ -59,7 +59,7 @@ pub fn line_chart(
     title: &str,
     x_label: &str,
     y_label: &str,
-    series: &[Series2],
+    series: &[Curve],
     log_x: bool,
     log_y: bool,
 ) -> Result<ChartText, OutputError> {
@@ -96,7 +96,7 @@ enum Format {
 fn render(
     path: &Path,
     labels: &Labels,
-    series: &[Series2],
+    series: &[Curve],
     log_x: bool,
     log_y: bool,
 ) -> Result<(), OutputError> {
@@ -185,7 +185,7 @@ fn draw_axes<DB: DrawingBackend>(
     log_x: bool,
     log_y: bool,
     labels: &Labels,
-    series: &[Series2],
+    series: &[Curve],
 ) -> Result<(), String> {
     match (log_x, log_y) {
         (false, false) => draw(root, x0..x1, y0..y1, labels, series),
@@ -220,7 +220,7 @@ fn draw<DB, XS, YS>(
     x_spec: XS,
     y_spec: YS,
     labels: &Labels,
-    series: &[Series2],
+    series: &[Curve],
 ) -> Result<(), String>
 where
     DB: DrawingBackend,
@@ -291,7 +291,7 @@ where
     Ok(())
 }
 
-fn validate(path: &Path, series: &[Series2], log_x: bool, log_y: bool) -> Result<(), OutputError> {
+fn validate(path: &Path, series: &[Curve], log_x: bool, log_y: bool) -> Result<(), OutputError> {
     for s in series {
         for &(x, y) in &s.points {
             if !x.is_finite() || !y.is_finite() {
@@ -452,7 +452,7 @@ mod tests {
             y_label: "y",
             text: false,
         };
-        let s = [Series2 {
+        let s = [Curve {
             name: "a".into(),
             points: vec![(1.0, 1.0), (2.0, 4.0), (3.0, 9.0)],
         }];

@@ -132,7 +132,7 @@ fn keep_triangle(
 /// is the canonical serial mesh: identical for every `parts ≥ 1`.
 ///
 /// `ids`, `pos`, `h` are the global arrays (length `N`, ids unique, `h`
-/// from [`local_spacing`](super::local_spacing)).
+/// from [`nearest_neighbour_distance`](super::nearest_neighbour_distance)).
 ///
 /// # Panics
 /// If the array lengths differ or `parts == 0`.

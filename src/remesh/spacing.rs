@@ -15,12 +15,12 @@ use rayon::prelude::*;
 ///
 /// # Panics
 /// If `pos.len() > u32::MAX`.
-pub fn local_spacing(pos: &[[f64; 2]]) -> Vec<f64> {
+pub fn nearest_neighbour_distance(pos: &[[f64; 2]]) -> Vec<f64> {
     if pos.len() < 2 {
         return vec![f64::INFINITY; pos.len()];
     }
-    let tree: ImmutableKdTree<f64, 2> =
-        ImmutableKdTree::new_from_slice(pos).expect("local_spacing: kd-tree construction");
+    let tree: ImmutableKdTree<f64, 2> = ImmutableKdTree::new_from_slice(pos)
+        .expect("nearest_neighbour_distance: kd-tree construction");
     let two = NonZeroUsize::new(2).expect("2 > 0");
     pos.par_iter()
         .map(|p| {
@@ -42,9 +42,12 @@ mod tests {
 
     #[test]
     fn spacing_of_small_sets() {
-        assert!(local_spacing(&[]).is_empty());
-        assert_eq!(local_spacing(&[[1.0, 2.0]]), vec![f64::INFINITY]);
-        let h = local_spacing(&[[0.0, 0.0], [3.0, 4.0], [3.0, 5.0], [3.0, 5.0]]);
+        assert!(nearest_neighbour_distance(&[]).is_empty());
+        assert_eq!(
+            nearest_neighbour_distance(&[[1.0, 2.0]]),
+            vec![f64::INFINITY]
+        );
+        let h = nearest_neighbour_distance(&[[0.0, 0.0], [3.0, 4.0], [3.0, 5.0], [3.0, 5.0]]);
         assert_eq!(h, vec![5.0, 1.0, 0.0, 0.0]);
     }
 }

@@ -43,7 +43,7 @@ pub fn iterate<T, E>(
     state: &State,
     mut pass: impl FnMut(&[f64]) -> Result<(T, StepResult), E>,
 ) -> Result<(T, StepResult, PressureIteration), E> {
-    let mut pressure = state.pressure.clone();
+    let mut pressure = state.mean_stress.clone();
     let mut passes = 0;
     loop {
         let (value, res) = pass(&pressure)?;
@@ -59,12 +59,12 @@ pub fn iterate<T, E>(
             ));
         }
         let scale = res
-            .pressure
+            .mean_stress
             .iter()
             .fold(0.0f64, |m, p| m.max(p.abs()))
             .max(1e-300);
         let change = res
-            .pressure
+            .mean_stress
             .iter()
             .zip(&pressure)
             .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
@@ -72,6 +72,6 @@ pub fn iterate<T, E>(
         if change <= PRESSURE_TOLERANCE || passes >= MAX_PRESSURE_ITERATIONS {
             return Ok((value, res, PressureIteration { passes, change }));
         }
-        pressure.clone_from(&res.pressure);
+        pressure.clone_from(&res.mean_stress);
     }
 }

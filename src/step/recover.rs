@@ -43,10 +43,11 @@ pub struct StepResult {
     pub objective: f64,
     /// Kinetic energy of the new velocities with the lumped mass, `½ vᵀMv`.
     pub kinetic_energy: f64,
-    /// Mean stress at each particle (tension positive): for non-associated
-    /// materials the pressure the iteration lags into the next solve
-    /// ([`lagged_pressure`]), otherwise the particles' [`mean_stress`].
-    pub pressure: Vec<f64>,
+    /// Mean in-plane stress at each particle (tension positive): for
+    /// non-associated materials the value the pressure iteration lags into
+    /// the next solve ([`lagged_pressure`]), otherwise the particles'
+    /// [`mean_stress`].
+    pub mean_stress: Vec<f64>,
     /// Stress at each particle (see [`particle_mean`]).
     pub particle_stress: Vec<[f64; 3]>,
     /// Strain rate `(ε̇x, ε̇y, ε̇xy)` per element stress point.
@@ -150,7 +151,7 @@ pub fn extract(
     let kind = scene.mesh.element;
     let particle_stress = with_element!(kind, particle_mean(n, mesh, &stress));
     let particle_strain_rate = with_element!(kind, particle_mean(n, mesh, &strain_rate));
-    let pressure = if ctx.lagged {
+    let mean_stress = if ctx.lagged {
         with_element!(kind, lagged_pressure(n, mesh, &stress))
     } else {
         mean_stress(&particle_stress)
@@ -166,7 +167,7 @@ pub fn extract(
         accuracy: sol.accuracy,
         objective: sol.objective,
         kinetic_energy,
-        pressure,
+        mean_stress,
         particle_stress,
         strain_rate,
         particle_strain_rate,

@@ -50,7 +50,7 @@ pub fn update(ctx: &Context, state: &mut State, solved: &Solved) {
         }
         r.set_time(state.time + dt, scene.time.dt);
     }
-    state.pressure.clone_from(&res.pressure);
+    state.mean_stress.clone_from(&res.mean_stress);
     state.plastic_strain.resize(state.particles.len(), 0.0);
     for (g, r) in state
         .plastic_strain

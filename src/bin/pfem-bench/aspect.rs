@@ -3,7 +3,7 @@
 use crate::common::{create_dir, quiet, run_timed, write_table};
 use crate::table::Markdown;
 use pfem::config::{Scene, Shape};
-use pfem::output::{line_chart, Series2};
+use pfem::output::{line_chart, Curve};
 use pfem::report::{lube_height, repose_friction, static_deposit_bounds};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -156,7 +156,7 @@ pub fn run(args: &Args, out: &Path) -> Result<(), pfem::Error> {
     let tan_phi = repose_friction(&base.materials[0])
         .expect("the column is cohesionless")
         .tan();
-    let curve = |name: String, f: &dyn Fn(f64) -> f64, from: f64, to: f64| Series2 {
+    let curve = |name: String, f: &dyn Fn(f64) -> f64, from: f64, to: f64| Curve {
         name,
         points: (0..=20)
             .map(|k| from * (to / from).powf(k as f64 / 20.0))
@@ -164,7 +164,7 @@ pub fn run(args: &Args, out: &Path) -> Result<(), pfem::Error> {
             .collect(),
     };
     let mut series = vec![
-        Series2 {
+        Curve {
             name: "pfem runout (L∞−L0)/L0".into(),
             points: low.iter().chain(&high).cloned().collect(),
         },
@@ -186,7 +186,7 @@ pub fn run(args: &Args, out: &Path) -> Result<(), pfem::Error> {
         ));
     }
     series.extend([
-        Series2 {
+        Curve {
             name: "pfem H∞/L0".into(),
             points: heights.clone(),
         },

@@ -4,7 +4,7 @@ use crate::common::{create_dir, quiet, run_timed, runs_dir, write_table};
 use crate::records::History;
 use crate::table::Markdown;
 use pfem::config::Scene;
-use pfem::output::{line_chart, Series2};
+use pfem::output::{line_chart, Curve};
 use std::path::{Path, PathBuf};
 
 /// Granular column collapse: runout error against wall time.
@@ -44,7 +44,7 @@ pub fn run(_: &Args, out: &Path) -> Result<(), pfem::Error> {
     ]);
     let mut series = Vec::new();
     for dt in [0.004, 0.002, 0.001] {
-        let mut s2 = Series2 {
+        let mut s2 = Curve {
             name: format!("dt = {dt} s"),
             points: vec![],
         };

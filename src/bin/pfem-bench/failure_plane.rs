@@ -3,7 +3,7 @@
 use crate::common::{create_dir, quiet, run_timed, write_table};
 use crate::table::Markdown;
 use pfem::config::Scene;
-use pfem::output::{line_chart, Series2};
+use pfem::output::{line_chart, Curve};
 use std::path::{Path, PathBuf};
 
 /// The column's early failure plane against particle spacing.
@@ -29,11 +29,11 @@ pub fn run(_: &Args, out: &Path) -> Result<(), pfem::Error> {
         "wall s (both)".into(),
     ]);
     let mut curves = [
-        Series2 {
+        Curve {
             name: "ψ = 0".into(),
             points: vec![],
         },
-        Series2 {
+        Curve {
             name: format!("ψ = φ = {phi}°"),
             points: vec![],
         },
@@ -63,11 +63,11 @@ pub fn run(_: &Args, out: &Path) -> Result<(), pfem::Error> {
     eprintln!();
     let (lo, hi) = (spacings[spacings.len() - 1], spacings[0]);
     let mut series = curves.to_vec();
-    series.push(Series2 {
+    series.push(Curve {
         name: format!("Rankine 45° + φ/2 = {:.1}°", 45.0 + 0.5 * phi),
         points: vec![(lo, 45.0 + 0.5 * phi), (hi, 45.0 + 0.5 * phi)],
     });
-    series.push(Series2 {
+    series.push(Curve {
         name: "Roscoe 45° + ψ/2, ψ = 0".into(),
         points: vec![(lo, 45.0), (hi, 45.0)],
     });

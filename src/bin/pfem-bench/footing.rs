@@ -3,7 +3,7 @@
 use crate::common::{create_dir, run_scene, write_file};
 use crate::table::Markdown;
 use pfem::config::{ElementKind, Refinement, Scene};
-use pfem::output::{line_chart, Series2};
+use pfem::output::{line_chart, Curve};
 use std::path::{Path, PathBuf};
 
 /// Tresca strip footing: N_c error against wall time.
@@ -95,7 +95,7 @@ pub fn run(args: &Args, out: &Path) -> Result<(), pfem::Error> {
         "status",
     ])
     .expect(IN_MEMORY);
-    let mut series: Vec<Series2> = Vec::new();
+    let mut series: Vec<Curve> = Vec::new();
     for c in &cases {
         let mut s = base.clone();
         s.mesh.element = c.element;
@@ -150,7 +150,7 @@ pub fn run(args: &Args, out: &Path) -> Result<(), pfem::Error> {
                 let name = format!("{el} {cloud}");
                 match series.iter_mut().find(|s| s.name == name) {
                     Some(s) => s.points.push((wall, 100.0 * err.abs())),
-                    None => series.push(Series2 {
+                    None => series.push(Curve {
                         name,
                         points: vec![(wall, 100.0 * err.abs())],
                     }),

@@ -4,7 +4,7 @@ use crate::common::{create_dir, io_err, write_file, write_table};
 use crate::records::{Summary, Timings};
 use crate::table::Markdown;
 use pfem::config::Scene;
-use pfem::output::{line_chart, Series2};
+use pfem::output::{line_chart, Curve};
 use std::path::{Path, PathBuf};
 
 /// MPI scaling of the column collapse.
@@ -92,11 +92,11 @@ pub fn run(args: &Args, out: &Path) -> Result<(), pfem::Error> {
         "ranks",
         "speed-up over 1 rank",
         &[
-            Series2 {
+            Curve {
                 name: "mesh + assembly (slowest rank)".into(),
                 points: local_curve,
             },
-            Series2 {
+            Curve {
                 name: "whole run (wall)".into(),
                 points: wall_curve,
             },

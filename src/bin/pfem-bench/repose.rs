@@ -4,7 +4,7 @@ use crate::common::{create_dir, quiet, run_timed, runs_dir, write_table};
 use crate::records::History;
 use crate::table::Markdown;
 use pfem::config::{Scene, Shape};
-use pfem::output::{line_chart, Series2};
+use pfem::output::{line_chart, Curve};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -98,7 +98,7 @@ pub fn run(args: &Args, out: &Path) -> Result<(), pfem::Error> {
             summary,
             "- h = {h}: stands up to {stands_to}°, moves from {slides_from}° (φ* = {phi_star:.2}°, φ = {phi}°)"
         );
-        series.push(Series2 {
+        series.push(Curve {
             name: format!("h = {h}"),
             points,
         });
@@ -113,7 +113,7 @@ pub fn run(args: &Args, out: &Path) -> Result<(), pfem::Error> {
         (format!("φ* = {phi_star:.1}°"), phi_star),
         (format!("φ = {phi}°"), phi),
     ] {
-        series.push(Series2 {
+        series.push(Curve {
             name,
             points: vec![(x, y0), (x, y1)],
         });

@@ -3,7 +3,7 @@
 use crate::common::{create_dir, write_table};
 use crate::table::Markdown;
 use pfem::config::{LinearSolver, Scene};
-use pfem::output::{line_chart, Series2};
+use pfem::output::{line_chart, Curve};
 use pfem::state::State;
 use pfem::step::{prepare, Context};
 use std::path::{Path, PathBuf};
@@ -41,11 +41,11 @@ pub fn run(args: &Args, out: &Path) -> Result<(), pfem::Error> {
         "N_c",
     ]);
     let mut series = vec![
-        Series2 {
+        Curve {
             name: "qdldl".into(),
             points: vec![],
         },
-        Series2 {
+        Curve {
             name: "faer".into(),
             points: vec![],
         },
@@ -56,7 +56,7 @@ pub fn run(args: &Args, out: &Path) -> Result<(), pfem::Error> {
         s.bodies[0].refine.clear();
         let state = State::new(&s);
         let ctx = Context::new(&s, 1, &pfem::parallel::Serial);
-        let (mesh, prep) = prepare(&ctx, &state, s.time.dt, &state.pressure);
+        let (mesh, prep) = prepare(&ctx, &state, s.time.dt, &state.mean_stress);
         for (k, ls) in [LinearSolver::Qdldl, LinearSolver::Faer]
             .into_iter()
             .enumerate()

@@ -9,7 +9,7 @@ use std::collections::HashMap;
 use std::time::Instant;
 
 use pfem::partition::{build_parts, kd_split};
-use pfem::remesh::{boundary_edges, local_spacing, mesh, mesh_part, Boundary};
+use pfem::remesh::{boundary_edges, mesh, mesh_part, nearest_neighbour_distance, Boundary};
 
 /// SplitMix64 finaliser: a bijection of `u64`.
 fn mix(mut z: u64) -> u64 {
@@ -66,7 +66,7 @@ impl Cloud {
             p[1] += 1e-6 * h0 * unit(mix(z));
         }
         let ids = (0..pos.len() as u64).map(mix).collect();
-        let h = local_spacing(&pos);
+        let h = nearest_neighbour_distance(&pos);
         Cloud { ids, pos, h }
     }
 
@@ -197,7 +197,7 @@ fn kd_split_shares_are_floor_or_ceil_of_ideal() {
 }
 
 #[test]
-fn local_spacing_matches_brute_force() {
+fn nearest_neighbour_distance_matches_brute_force() {
     let c = holed_notched_graded();
     for (i, p) in c.pos.iter().enumerate() {
         let mut d2 = f64::INFINITY;
@@ -222,7 +222,7 @@ fn local_spacing_matches_brute_force() {
             assert!((h - 0.5 * H0).abs() < 1e-4 * H0);
         }
     }
-    assert!(local_spacing(&c.pos) == c.h, "deterministic");
+    assert!(nearest_neighbour_distance(&c.pos) == c.h, "deterministic");
 }
 
 /// Checks that the boundary decomposes into closed loops using each edge
@@ -331,12 +331,15 @@ fn timing_mesh_100k() {
     let n = pos.len();
     let c = Cloud::new(pos, 0.0328);
     println!(
-        "{n} particles: cloud + local_spacing {:.3} s",
+        "{n} particles: cloud + nearest_neighbour_distance {:.3} s",
         t.elapsed().as_secs_f64()
     );
     let t = Instant::now();
-    let h = local_spacing(&c.pos);
-    println!("local_spacing {:.3} s", t.elapsed().as_secs_f64());
+    let h = nearest_neighbour_distance(&c.pos);
+    println!(
+        "nearest_neighbour_distance {:.3} s",
+        t.elapsed().as_secs_f64()
+    );
     assert_eq!(h, c.h);
     let h_max = c.h.iter().copied().fold(0.0, f64::max);
     for parts in [1, 2, 4, 8] {

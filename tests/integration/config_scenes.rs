@@ -81,6 +81,7 @@ const BAD: &[(&str, &str)] = &[
 fn shipped_and_test_scenes_load_and_validate() {
     let configs = scenes_in("configs");
     let tests = scenes_in("tests/scenes");
+    assert!(!configs.is_empty(), "no scene in configs/");
     assert!(
         tests.iter().any(|p| p.ends_with("footing_small.toml")),
         "tests/scenes/footing_small.toml is missing"
@@ -95,7 +96,16 @@ fn shipped_and_test_scenes_load_and_validate() {
 #[test]
 fn every_bad_scene_is_listed_and_fails_at_its_key() {
     let files = scenes_in("tests/bad_scenes");
-    assert!(files.len() >= BAD.len());
+    let stems: Vec<&str> = files
+        .iter()
+        .map(|p| p.file_stem().and_then(|s| s.to_str()).unwrap_or(""))
+        .collect();
+    for (name, _) in BAD {
+        assert!(
+            stems.contains(name),
+            "BAD lists {name}, but tests/bad_scenes/{name}.toml is missing"
+        );
+    }
     for path in &files {
         let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("");
         let Some((_, key)) = BAD.iter().find(|(name, _)| *name == stem) else {
@@ -233,6 +243,11 @@ fn inline_faults_name_their_keys() {
 #[test]
 fn a_circle_footing_resting_on_the_soil_is_valid() {
     let rigid = "shape = { rectangle = { min = [-0.5, 0.0], max = [0.5, 0.1] } }";
+    assert_eq!(
+        footing().matches(rigid).count(),
+        1,
+        "`{rigid}` must occur once"
+    );
     let text = footing().replace(
         rigid,
         "shape = { circle = { center = [0.0, 0.5], radius = 0.5 } }",
