@@ -156,7 +156,7 @@ fn check(path: PathBuf, comm: &dyn Comm) -> Result<(), pfem::Error> {
     }
     let state = State::new(&scene);
     let ctx = Context::new(&scene, 1, &Serial);
-    let (mesh, asm) = step::prepare(&ctx, &state, scene.time.dt, &state.mean_stress);
+    let (mesh, asm) = step::prepare(&ctx, &state, scene.time.dt, &state.particles.mean_stress);
     let p = &asm.program;
     let text = format!(
         "scene       {} ({})\n\

@@ -45,7 +45,7 @@ impl SoilArrays {
                 .collect(),
             plastic: points
                 .iter()
-                .map(|&i| state.plastic_strain_of(i as u64))
+                .map(|&i| state.particles.plastic_strain[i])
                 .collect(),
         }
     }

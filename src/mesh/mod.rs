@@ -48,16 +48,20 @@ pub trait ParticleLookup: Sync {
 }
 
 /// One element of the step's mesh, with its nodes' geometry and velocities.
+///
+/// Fixed-size, with no heap storage of its own: a T6 fills all six node
+/// slots; a T3 uses the first three (the last three repeat its vertices).
+/// Code generic over the element reads the first `NODES` only.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Element {
     /// Vertex ids (counter-clockwise, lowest first).
     pub key: ElemKey,
     /// Node keys: 3 vertices, then (T6) midside nodes of edges (0,1), (1,2), (2,0).
-    pub nodes: Vec<NodeKey>,
+    pub nodes: [NodeKey; 6],
     /// Vertex coordinates, `3 × 2` row-major.
     pub vertices: [f64; 6],
-    /// Node velocities at the start of the step (`nodes.len()` entries).
-    pub vel: Vec<[f64; 2]>,
+    /// Node velocities at the start of the step, in node order.
+    pub vel: [[f64; 2]; 6],
     /// Body index (material lookup).
     pub body: u32,
 }
@@ -89,15 +93,18 @@ pub fn elements(
 
 /// Builds one element.
 pub fn element(t: &[u64; 3], kind: ElementKind, particles: &dyn ParticleLookup) -> Element {
-    let p: Vec<[f64; 2]> = t.iter().map(|&i| particles.pos(i)).collect();
-    let v: Vec<[f64; 2]> = t.iter().map(|&i| particles.vel(i)).collect();
-    let mut nodes: Vec<NodeKey> = t.iter().map(|&i| NodeKey::vertex(i)).collect();
-    let mut vel = v.clone();
-    if kind == ElementKind::T6 {
-        for (a, b) in [(0, 1), (1, 2), (2, 0)] {
-            nodes.push(NodeKey::midside(t[a], t[b]));
-            vel.push(mid(v[a], v[b]));
-        }
+    let p = t.map(|i| particles.pos(i));
+    let v = t.map(|i| particles.vel(i));
+    let mut nodes = [NodeKey::vertex(t[0]); 6];
+    let mut vel = [v[0]; 6];
+    for (k, (a, b)) in [(0, 1), (1, 2), (2, 0)].into_iter().enumerate() {
+        nodes[k] = NodeKey::vertex(t[k]);
+        vel[k] = v[k];
+        (nodes[3 + k], vel[3 + k]) = if kind == ElementKind::T6 {
+            (NodeKey::midside(t[a], t[b]), mid(v[a], v[b]))
+        } else {
+            (NodeKey::vertex(t[k]), v[k])
+        };
     }
     Element {
         key: *t,

@@ -71,7 +71,7 @@ pub fn fill_bodies(scene: &Scene) -> Particles {
         for s in seeds {
             let id = ParticleId(out.len() as u64);
             let pos = jittered(s, id, local_spacing(body, s.pos), scene.mesh.jitter);
-            out.push(id, pos, body.velocity, b as u32);
+            out.push(id, pos, body.velocity, b as u32, local_spacing(body, pos));
         }
     }
     out

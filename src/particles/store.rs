@@ -14,6 +14,9 @@ impl std::fmt::Display for ParticleId {
 }
 
 /// Particles as a struct of arrays; all vectors have the same length.
+///
+/// Every per-particle field of a run lives here, so that a particle added
+/// or removed (or sent to another rank) carries all of its state.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Particles {
     /// Global id.
@@ -24,6 +27,18 @@ pub struct Particles {
     pub vel: Vec<[f64; 2]>,
     /// Index of the deformable body in `Scene::bodies`.
     pub body: Vec<u32>,
+    /// Nominal spacing: the body's spacing function at the particle's
+    /// initial position, the yardstick of the alpha shape and of the
+    /// step-size control.
+    pub spacing: Vec<f64>,
+    /// Mean in-plane stress `(σx + σy)/2` at the end of the last step,
+    /// tension positive (the VTK's `pressure` is its negative): what
+    /// non-associated materials lag their strength from.
+    pub mean_stress: Vec<f64>,
+    /// Accumulated plastic shear strain `∫ γ̇ dt`, with
+    /// `γ̇ = ‖(ε̇x − ε̇y, 2ε̇xy)‖` (all flow of a rigid-plastic body is
+    /// plastic).
+    pub plastic_strain: Vec<f64>,
 }
 
 impl Particles {
@@ -39,6 +54,9 @@ impl Particles {
             pos: Vec::with_capacity(n),
             vel: Vec::with_capacity(n),
             body: Vec::with_capacity(n),
+            spacing: Vec::with_capacity(n),
+            mean_stress: Vec::with_capacity(n),
+            plastic_strain: Vec::with_capacity(n),
         }
     }
 
@@ -52,11 +70,15 @@ impl Particles {
         self.id.is_empty()
     }
 
-    /// Appends one particle.
-    pub fn push(&mut self, id: ParticleId, pos: [f64; 2], vel: [f64; 2], body: u32) {
+    /// Appends one particle of nominal spacing `spacing`, unstressed and
+    /// unstrained.
+    pub fn push(&mut self, id: ParticleId, pos: [f64; 2], vel: [f64; 2], body: u32, spacing: f64) {
         self.id.push(id);
         self.pos.push(pos);
         self.vel.push(vel);
         self.body.push(body);
+        self.spacing.push(spacing);
+        self.mean_stress.push(0.0);
+        self.plastic_strain.push(0.0);
     }
 }

@@ -5,7 +5,7 @@
 //!
 //! 1. The alpha test's yardstick `h_i` comes from the caller: a run passes
 //!    each particle's nominal spacing (its body's spacing function at its
-//!    initial position, `State::spacing`), so a dilating flow keeps its
+//!    initial position, `Particles::spacing`), so a dilating flow keeps its
 //!    mesh; [`nearest_neighbour_distance`] (the distance to the nearest other particle,
 //!    by kd-tree) serves clouds that have no nominal spacing.
 //! 2. [`mesh_part`]: each part Delaunay-triangulates its local points

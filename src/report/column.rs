@@ -140,7 +140,12 @@ impl ColumnReport {
         // triangle.
         let all: Vec<(f64, f64)> = (0..p.len())
             .filter(|&i| p.body[i] == self.body)
-            .map(|i| (p.pos[i][0], state.spacing[i] * state.spacing[i]))
+            .map(|i| {
+                (
+                    p.pos[i][0],
+                    state.particles.spacing[i] * state.particles.spacing[i],
+                )
+            })
             .collect();
         let front = |q: f64| (weighted_quantile(&all, q) - self.x0 - self.l0) / self.l0;
         let a = self.h0 / self.l0;

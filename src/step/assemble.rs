@@ -39,7 +39,7 @@ pub fn assemble(ctx: &Context, state: &State, mesh: &Mesh, dt: f64, pressure: &[
         .par_iter()
         .map(|e| {
             let pressure = |id: u64| pressure[id as usize];
-            let plastic = |id: u64| state.plastic_strain_of(id);
+            let plastic = |id: u64| state.particles.plastic_strain[id as usize];
             with_element!(
                 scene.mesh.element,
                 assemble_elements(e, forms, &params, &pressure, &plastic)

@@ -43,7 +43,7 @@ pub fn iterate<T, E>(
     state: &State,
     mut pass: impl FnMut(&[f64]) -> Result<(T, StepResult), E>,
 ) -> Result<(T, StepResult, PressureIteration), E> {
-    let mut pressure = state.mean_stress.clone();
+    let mut pressure = state.particles.mean_stress.clone();
     let mut passes = 0;
     loop {
         let (value, res) = pass(&pressure)?;

@@ -100,7 +100,7 @@ pub fn extract(
         .collect();
     let z_of = |k: RowKey| rows.get(&k).map(|&(r, d)| sol.z[r..r + d].to_vec());
     let lagged = |id: u64| pressure.get(id as usize).copied().unwrap_or(0.0);
-    let plastic = |id: u64| state.plastic_strain_of(id);
+    let plastic = |id: u64| state.particles.plastic_strain[id as usize];
     let fields = PointFields {
         forms: &ctx.forms,
         col: &col,

@@ -57,7 +57,7 @@ pub struct Mesh {
 pub fn partition(ctx: &Context, state: &State) -> Split {
     let p = &state.particles;
     let ids: Vec<u64> = p.id.iter().map(|i| i.0).collect();
-    let h = &state.spacing;
+    let h = &state.particles.spacing;
     let h_max = h.iter().cloned().fold(0.0, f64::max);
     let halo = 2.0 * ctx.scene.mesh.alpha_keep() * h_max;
     let mine = parallel::rank_parts(ctx.parts, ctx.comm.rank(), ctx.comm.size());
@@ -99,7 +99,7 @@ pub fn remesh(ctx: &Context, state: &State, split: Split) -> Mesh {
     let mut boundary = boundary_nodes(
         &triangles,
         p,
-        &state.spacing,
+        &state.particles.spacing,
         scene.mesh.element,
         &ctx.cohesion,
     );

@@ -83,7 +83,7 @@ fn max_crossing(state: &State, mesh: &Mesh, res: &StepResult, dt: f64) -> f64 {
         .flatten()
         .map(|&id| {
             let v = res.velocity[id as usize];
-            dt * v[0].hypot(v[1]) / state.spacing[id as usize]
+            dt * v[0].hypot(v[1]) / state.particles.spacing[id as usize]
         })
         .fold(0.0, f64::max)
 }

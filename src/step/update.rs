@@ -50,9 +50,9 @@ pub fn update(ctx: &Context, state: &mut State, solved: &Solved) {
         }
         r.set_time(state.time + dt, scene.time.dt);
     }
-    state.mean_stress.clone_from(&res.mean_stress);
-    state.plastic_strain.resize(state.particles.len(), 0.0);
+    state.particles.mean_stress.clone_from(&res.mean_stress);
     for (g, r) in state
+        .particles
         .plastic_strain
         .iter_mut()
         .zip(&res.particle_strain_rate)

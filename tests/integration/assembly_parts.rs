@@ -15,7 +15,7 @@ fn scene() -> Scene {
 /// The first step's mesh and program with `parts` in-process parts.
 fn prepared(s: &Scene, state: &State, parts: usize) -> (Mesh, Assembled) {
     let ctx = Context::new(s, parts, &pfem::parallel::Serial);
-    prepare(&ctx, state, s.time.dt, &state.mean_stress)
+    prepare(&ctx, state, s.time.dt, &state.particles.mean_stress)
 }
 
 #[test]

@@ -72,7 +72,7 @@ fn column_pressure_iteration_converges_without_tension() {
     let text = std::fs::read_to_string(out.join("checkpoint.json")).expect("checkpoint at step 20");
     let ck: pfem::driver::Checkpoint = serde_json::from_str(&text).unwrap();
     assert_eq!(ck.state.step, 20);
-    let p = &ck.state.mean_stress;
+    let p = &ck.state.particles.mean_stress;
     let (lo, hi) = p
         .iter()
         .fold((f64::MAX, f64::MIN), |(a, b), &v| (a.min(v), b.max(v)));

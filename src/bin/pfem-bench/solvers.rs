@@ -56,7 +56,7 @@ pub fn run(args: &Args, out: &Path) -> Result<(), pfem::Error> {
         s.bodies[0].refine.clear();
         let state = State::new(&s);
         let ctx = Context::new(&s, 1, &pfem::parallel::Serial);
-        let (mesh, prep) = prepare(&ctx, &state, s.time.dt, &state.mean_stress);
+        let (mesh, prep) = prepare(&ctx, &state, s.time.dt, &state.particles.mean_stress);
         for (k, ls) in [LinearSolver::Qdldl, LinearSolver::Faer]
             .into_iter()
             .enumerate()
