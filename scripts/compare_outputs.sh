@@ -8,7 +8,8 @@
 #   scripts/compare_outputs.sh REV [STEPS]
 #
 # Long scenes are cut to STEPS steps (default 3) through a copy of the scene
-# with `steps` lowered. PFEM_OLD_BIN=path skips building REV; the old build
+# with `steps` lowered. PFEM_NEW_KEYS=a,b lets summary.json differ only by
+# top-level keys a, b that the new revision adds (said so in the table). PFEM_OLD_BIN=path skips building REV; the old build
 # otherwise lives in a git worktree under ${TMPDIR:-/tmp}. Exit 0 when every
 # scene matches, 1 otherwise; a table of scene → verdict is printed.
 set -euo pipefail
@@ -54,7 +55,23 @@ for scene in configs/*.toml tests/scenes/*.toml; do
     done
     rm -f "$cut"
     o="$work/old/$name" w="$work/new/$name"
-    sum=same; cmp -s "$o/summary.json" "$w/summary.json" || { sum=DIFFERS; ok=0; }
+    # summary.json: the same bytes, or (keys named in PFEM_NEW_KEYS, comma
+    # separated, that the new revision adds) the same once those are left out.
+    sum=same
+    if ! cmp -s "$o/summary.json" "$w/summary.json"; then
+        if sum=$(python3 - "$o/summary.json" "$w/summary.json" "${PFEM_NEW_KEYS:-}" <<'PY'
+import json, sys
+old, new = (json.load(open(p)) for p in sys.argv[1:3])
+added = [k for k in sys.argv[3].split(",") if k and k in new and k not in old]
+for k in added:
+    del new[k]
+if old != new:
+    sys.exit(1)
+# Every value equal once the added keys are left out.
+print("same but for added " + ", ".join(added))
+PY
+        ); then :; else sum=DIFFERS; ok=0; fi
+    fi
     hist=same
     python3 - "$o/history.csv" "$w/history.csv" <<'PY' || { hist=DIFFERS; ok=0; }
 import csv, sys
