@@ -9,9 +9,8 @@ mod recorder;
 
 use crate::config::Scene;
 use crate::error::Error;
-use crate::output::{write_json_atomic, HistoryFile};
+use crate::output::write_json_atomic;
 use crate::parallel::{self, Comm};
-use crate::record::StepRecord;
 use crate::report::{self, Accumulated, ColumnReport, RunRecords, Summary};
 use crate::state::State;
 use crate::step::{self, Context, Timings};
@@ -136,13 +135,6 @@ pub fn run(
 /// The summary as JSON with its keys sorted (the form summary.json has).
 pub fn summary_value(summary: &Summary) -> serde_json::Value {
     serde_json::to_value(summary).expect("a summary serialises")
-}
-
-/// The step records of a resumed run's first `steps` steps.
-fn earlier_records(out: &Path, steps: usize) -> Result<Vec<StepRecord>, Error> {
-    let mut h = HistoryFile::read(&out.join("history.csv"))?;
-    h.records.truncate(steps);
-    Ok(h.records)
 }
 
 /// One rank's seconds per phase over a run.

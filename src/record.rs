@@ -178,6 +178,13 @@ impl EnergyRecord {
 }
 
 impl StepRecord {
+    /// Number of columns of a history with `bodies` rigid bodies.
+    pub fn width(bodies: usize) -> usize {
+        HISTORY_STEP_COLUMNS.len()
+            + bodies * HISTORY_BODY_COLUMNS.len()
+            + HISTORY_ENERGY_COLUMNS.len()
+    }
+
     /// The header of a history with rigid bodies `names`.
     pub fn header(names: &[String]) -> Vec<String> {
         let mut h: Vec<String> = HISTORY_STEP_COLUMNS.iter().map(|s| s.to_string()).collect();

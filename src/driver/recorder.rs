@@ -3,7 +3,7 @@
 //! for the summary, checkpoints and the progress bar.
 
 use super::frame::{write_rigid, write_soil};
-use super::{earlier_records, Checkpoint, RunOptions};
+use super::{Checkpoint, RunOptions};
 use crate::error::Error;
 use crate::output::{write_json_atomic, History, Series, TimingLog};
 use crate::record::{BodyRecord, EnergyRecord, StepRecord, TimingRecord};
@@ -48,11 +48,8 @@ impl<'a> Recorder<'a> {
         let (logs, records) = match (ctx.comm.is_root(), opts.resume) {
             (false, _) => (None, None),
             (true, true) => {
-                let earlier = earlier_records(&opts.out, state.step)?;
-                let logs = (
-                    History::resume(&history, &names, state.step)?,
-                    TimingLog::resume(&timings, state.step)?,
-                );
+                let (log, earlier) = History::resume(&history, &names, state.step)?;
+                let logs = (log, TimingLog::resume(&timings, state.step)?);
                 (Some(logs), Some(earlier))
             }
             (true, false) => {

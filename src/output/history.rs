@@ -42,33 +42,27 @@ impl Serialize for Row {
     }
 }
 
-/// A record as a CSV row.
-trait StepRecordRow {
-    fn row(&self) -> Row;
-}
-
-impl StepRecordRow for StepRecord {
-    fn row(&self) -> Row {
-        use Cell::{Int, Real};
-        let mut cells = vec![
-            Int(self.step as u64),
-            Real(self.time),
-            Real(self.dt),
-            Int(self.retries.into()),
-            Int(self.particles as u64),
-            Int(self.elements as u64),
-            Real(self.area),
-            Real(self.kinetic_energy),
-            Int(self.ipm_iterations.into()),
-            Int(self.pressure_iterations.into()),
-            Real(self.pressure_change),
-        ];
-        for b in &self.bodies {
-            cells.extend(b.values().map(Real));
-        }
-        cells.extend(self.energy.values().map(Real));
-        Row(cells)
+/// A step record as a CSV row.
+fn row(r: &StepRecord) -> Row {
+    use Cell::{Int, Real};
+    let mut cells = vec![
+        Int(r.step as u64),
+        Real(r.time),
+        Real(r.dt),
+        Int(r.retries.into()),
+        Int(r.particles as u64),
+        Int(r.elements as u64),
+        Real(r.area),
+        Real(r.kinetic_energy),
+        Int(r.ipm_iterations.into()),
+        Int(r.pressure_iterations.into()),
+        Real(r.pressure_change),
+    ];
+    for b in &r.bodies {
+        cells.extend(b.values().map(Real));
     }
+    cells.extend(r.energy.values().map(Real));
+    Row(cells)
 }
 
 /// An append-only CSV log with a fixed header, flushed after every row.
@@ -130,12 +124,16 @@ impl CsvLog {
 
     /// Re-opens a log for a resumed run: checks that its header is
     /// `header`, keeps the first `keep_rows` rows (dropping any written after
-    /// the checkpoint) and appends from there.
+    /// the checkpoint) and appends from there; returns the kept rows too.
     ///
     /// # Errors
     /// If the file cannot be read, its header differs, or it has fewer rows.
-    pub fn resume(path: &Path, header: &[String], keep_rows: usize) -> Result<Self, OutputError> {
-        let (found, rows) = read_records(path)?;
+    pub fn resume(
+        path: &Path,
+        header: &[String],
+        keep_rows: usize,
+    ) -> Result<(Self, Vec<csv::StringRecord>), OutputError> {
+        let (found, mut rows) = read_records(path)?;
         if found != header {
             return Err(OutputError::invalid(
                 path,
@@ -167,13 +165,15 @@ impl CsvLog {
             .append(true)
             .open(path)
             .map_err(|e| OutputError::io(path, e))?;
-        Ok(CsvLog {
+        rows.truncate(keep_rows);
+        let log = CsvLog {
             path: path.to_path_buf(),
             rows: keep_rows,
             out: csv::WriterBuilder::new()
                 .has_headers(false)
                 .from_writer(file),
-        })
+        };
+        Ok((log, rows))
     }
 
     fn append(&mut self, row: impl Serialize) -> Result<(), OutputError> {
@@ -182,11 +182,6 @@ impl CsvLog {
         self.out.flush().map_err(|e| OutputError::io(path, e))?;
         self.rows += 1;
         Ok(())
-    }
-
-    /// The file written.
-    pub fn path(&self) -> &Path {
-        &self.path
     }
 
     /// Number of data rows written so far.
@@ -233,15 +228,23 @@ impl History {
         })
     }
 
-    /// Re-opens `path` keeping its first `keep_rows` rows.
+    /// Re-opens `path` keeping its first `keep_rows` rows; returns them as
+    /// records too (a resumed run reports the whole run).
     ///
     /// # Errors
-    /// As [`CsvLog::resume`].
-    pub fn resume(path: &Path, names: &[String], keep_rows: usize) -> Result<Self, OutputError> {
-        Ok(History {
-            log: CsvLog::resume(path, &StepRecord::header(names), keep_rows)?,
+    /// As [`CsvLog::resume`], or a kept field that is not a number.
+    pub fn resume(
+        path: &Path,
+        names: &[String],
+        keep_rows: usize,
+    ) -> Result<(Self, Vec<StepRecord>), OutputError> {
+        let (log, rows) = CsvLog::resume(path, &StepRecord::header(names), keep_rows)?;
+        let records = parse_rows(path, &rows, names.len())?;
+        let history = History {
+            log,
             bodies: names.len(),
-        })
+        };
+        Ok((history, records))
     }
 
     /// Appends one step and flushes it.
@@ -251,14 +254,13 @@ impl History {
     /// bodies than the header (nothing is written); [`OutputError::Io`].
     pub fn push(&mut self, record: &StepRecord) -> Result<(), OutputError> {
         if record.bodies.len() != self.bodies {
-            let n = |b: usize| StepRecord::header(&vec![String::new(); b]).len();
             return Err(OutputError::ColumnCount {
                 path: self.log.path.clone(),
-                expected: n(self.bodies),
-                found: n(record.bodies.len()),
+                expected: StepRecord::width(self.bodies),
+                found: StepRecord::width(record.bodies.len()),
             });
         }
-        self.log.append(record.row())
+        self.log.append(row(record))
     }
 
     /// Number of rows written so far.
@@ -285,7 +287,7 @@ impl TimingLog {
     /// # Errors
     /// As [`CsvLog::resume`].
     pub fn resume(path: &Path, keep_rows: usize) -> Result<Self, OutputError> {
-        CsvLog::resume(path, &TimingRecord::header(), keep_rows).map(TimingLog)
+        CsvLog::resume(path, &TimingRecord::header(), keep_rows).map(|(log, _)| TimingLog(log))
     }
 
     /// Appends one step's seconds.
@@ -332,16 +334,7 @@ impl HistoryFile {
         if StepRecord::header(&bodies) != header {
             return Err(OutputError::invalid(path, "its header is not a history's"));
         }
-        let records = rows
-            .iter()
-            .enumerate()
-            .map(|(k, r)| {
-                let v: Vec<f64> = r
-                    .deserialize(None)
-                    .map_err(|e| OutputError::invalid(path, format!("row {}: {e}", k + 1)))?;
-                Ok(StepRecord::from_values(&v, bodies.len()))
-            })
-            .collect::<Result<Vec<_>, OutputError>>()?;
+        let records = parse_rows(path, &rows, bodies.len())?;
         Ok(HistoryFile { bodies, records })
     }
 
@@ -351,13 +344,19 @@ impl HistoryFile {
     }
 }
 
-/// Reads timings.csv.
-///
-/// # Errors
-/// As [`HistoryFile::read`].
-pub fn read_timings(path: &Path) -> Result<Vec<TimingRecord>, OutputError> {
-    let mut r = csv::Reader::from_path(path).map_err(|e| csv_error(path, e))?;
-    r.deserialize()
-        .collect::<Result<Vec<TimingRecord>, _>>()
-        .map_err(|e| csv_error(path, e))
+/// History rows (of a header with `bodies` rigid bodies) as records.
+fn parse_rows(
+    path: &Path,
+    rows: &[csv::StringRecord],
+    bodies: usize,
+) -> Result<Vec<StepRecord>, OutputError> {
+    rows.iter()
+        .enumerate()
+        .map(|(k, r)| {
+            let v: Vec<f64> = r
+                .deserialize(None)
+                .map_err(|e| OutputError::invalid(path, format!("row {}: {e}", k + 1)))?;
+            Ok(StepRecord::from_values(&v, bodies))
+        })
+        .collect()
 }
