@@ -137,10 +137,14 @@ impl Default for MeshSettings {
 #[derive(Debug, Clone, Copy, Deserialize, Serialize, PartialEq, Eq, Default)]
 #[serde(rename_all = "lowercase")]
 pub enum LinearSolver {
-    /// QDLDL (Clarabel's built-in sparse LDLᵀ).
+    /// Chosen by the size of the KKT system: QDLDL below
+    /// `solve::FAER_FROM_KKT_ROWS` unknowns plus rows, faer from there on
+    /// (the crossover measured by `pfem-bench solvers`).
     #[default]
+    Auto,
+    /// QDLDL (Clarabel's built-in sparse LDLᵀ, one thread).
     Qdldl,
-    /// faer's sparse LDLᵀ.
+    /// faer's sparse LDLᵀ (`threads` threads).
     Faer,
 }
 
@@ -150,7 +154,11 @@ pub enum LinearSolver {
 pub struct SolverSettings {
     /// Linear solver for the KKT systems.
     pub linear_solver: LinearSolver,
-    /// Feasibility and gap tolerance (absolute and relative).
+    /// Threads of the faer factorisation (≥ 1; QDLDL uses one).
+    pub threads: u32,
+    /// Iterative refinement of each KKT solve.
+    pub refinement: bool,
+    /// Feasibility and gap tolerance (on the unit-free program).
     pub tolerance: f64,
     /// Maximum number of interior-point iterations.
     pub max_iter: u32,
@@ -159,7 +167,9 @@ pub struct SolverSettings {
 impl Default for SolverSettings {
     fn default() -> Self {
         Self {
-            linear_solver: LinearSolver::Qdldl,
+            linear_solver: LinearSolver::Auto,
+            threads: 1,
+            refinement: true,
             tolerance: 1e-8,
             max_iter: 200,
         }

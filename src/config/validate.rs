@@ -237,6 +237,13 @@ impl<'a> Checker<'a> {
             || format!("the solver tolerance must be in (0, 1e-2], got {tol}"),
             "use a tolerance such as 1e-8 (the default)",
         );
+        let threads = s.solver.threads;
+        self.require(
+            (1..=1024).contains(&threads),
+            "solver.threads",
+            || format!("the solver's thread count must be in 1 … 1024, got {threads}"),
+            "use threads = 1 (the default), or the number of cores rank 0 may use",
+        );
         self.require(
             s.solver.max_iter >= 1,
             "solver.max_iter",

@@ -171,22 +171,29 @@ impl ConicProgram {
 
     /// Bit-exact comparison (the canonical-order invariant).
     pub fn same_bits(&self, o: &ConicProgram) -> bool {
-        fn bits(v: &[f64]) -> Vec<u64> {
-            v.iter().map(|x| x.to_bits()).collect()
-        }
+        self.same_but_q(o) && same(&self.q, &o.q)
+    }
+
+    /// Bit-exact comparison of everything but the linear objective `q`:
+    /// whether a solver set up for `o` can solve `self` after `update_q`.
+    pub fn same_but_q(&self, o: &ConicProgram) -> bool {
         let mat = |x: &CscMatrix<f64>, y: &CscMatrix<f64>| {
             x.m == y.m
                 && x.n == y.n
                 && x.colptr == y.colptr
                 && x.rowval == y.rowval
-                && bits(&x.nzval) == bits(&y.nzval)
+                && same(&x.nzval, &y.nzval)
         };
         mat(&self.p, &o.p)
             && mat(&self.a, &o.a)
-            && bits(&self.q) == bits(&o.q)
-            && bits(&self.b) == bits(&o.b)
+            && same(&self.b, &o.b)
             && self.cones == o.cones
             && self.cols == o.cols
             && self.groups == o.groups
     }
+}
+
+/// Bit-for-bit equality of two vectors.
+fn same(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
 }

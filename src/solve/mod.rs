@@ -9,6 +9,9 @@ use clarabel::solver::{
 use pfem_kernels::ConeKind;
 use std::time::Instant;
 
+mod scaling;
+pub use scaling::{Scaled, Scaling, Units};
+
 /// Maps a kernel cone block to Clarabel's cone type (the one place this happens).
 pub fn make_cone(c: &ConeKind) -> SupportedConeT<f64> {
     match *c {
@@ -76,62 +79,135 @@ pub enum SolveError {
     OnRoot(String),
 }
 
-/// Solves a program with the given settings.
+/// KKT systems (unknowns plus rows) from this size on are factorised by
+/// faer under [`LinearSolver::Auto`]; smaller ones by QDLDL.
+pub const FAER_FROM_KKT_ROWS: usize = 50_000;
+
+/// The linear solver `settings` ask for on a program of `n` unknowns and
+/// `m` rows.
+pub fn linear_solver(settings: &SolverSettings, n: usize, m: usize) -> LinearSolver {
+    match settings.linear_solver {
+        LinearSolver::Auto if n + m >= FAER_FROM_KKT_ROWS => LinearSolver::Faer,
+        LinearSolver::Auto => LinearSolver::Qdldl,
+        chosen => chosen,
+    }
+}
+
+/// A Clarabel solver of one program, kept so that a program differing only
+/// in its linear objective `q` (the passes of the pressure iteration) is
+/// solved again without a new set-up: the KKT pattern, its ordering and
+/// symbolic factorisation are reused.
+pub struct ProgramSolver {
+    solver: DefaultSolver<f64>,
+    scaling: Scaling,
+    /// Seconds of the set-up not yet charged to a solve.
+    setup: f64,
+}
+
+impl ProgramSolver {
+    /// Scales `prog` ([`Scaling`]) and sets Clarabel up for it.
+    ///
+    /// # Errors
+    /// [`SolveError::BadInput`] when Clarabel rejects the settings or data.
+    pub fn new(
+        prog: &ConicProgram,
+        settings: &SolverSettings,
+        units: &Units,
+    ) -> Result<ProgramSolver, SolveError> {
+        let t0 = Instant::now();
+        let method = match linear_solver(settings, prog.n(), prog.m()) {
+            LinearSolver::Faer => "faer",
+            _ => "qdldl",
+        };
+        let tol = settings.tolerance;
+        let s = DefaultSettingsBuilder::default()
+            .verbose(std::env::var_os("PFEM_SOLVER_VERBOSE").is_some())
+            .max_iter(settings.max_iter)
+            .tol_gap_abs(tol)
+            .tol_gap_rel(tol)
+            .tol_feas(tol)
+            .tol_ktratio(tol.sqrt().min(1e-4))
+            .direct_solve_method(method.to_string())
+            .max_threads(settings.threads)
+            .iterative_refinement_enable(settings.refinement)
+            // Data updates (`update_q`) need the problem as given.
+            .presolve_enable(false)
+            .build()
+            .map_err(|e| SolveError::BadInput(e.to_string()))?;
+        let cones: Vec<_> = prog.cones.iter().map(make_cone).collect();
+        let scaling = Scaling::new(prog, units);
+        let d = scaling.apply(prog);
+        let solver = DefaultSolver::new(&d.p, &d.q, &d.a, &d.b, &cones, s)
+            .map_err(|e| SolveError::BadInput(e.to_string()))?;
+        Ok(ProgramSolver {
+            solver,
+            scaling,
+            setup: t0.elapsed().as_secs_f64(),
+        })
+    }
+
+    /// Replaces the linear objective by `q` (in the scene's units).
+    ///
+    /// # Errors
+    /// [`SolveError::BadInput`] when Clarabel refuses the update.
+    pub fn update_q(&mut self, q: &[f64]) -> Result<(), SolveError> {
+        self.solver
+            .update_q(&self.scaling.q(q))
+            .map_err(|e| SolveError::BadInput(e.to_string()))
+    }
+
+    /// Solves the current program.
+    ///
+    /// # Errors
+    /// A [`SolveError`] for every status other than solved / almost solved.
+    pub fn solve(&mut self) -> Result<Solution, SolveError> {
+        let t0 = Instant::now();
+        self.solver.solve();
+        let sol = &self.solver.solution;
+        let accuracy = match sol.status {
+            SolverStatus::Solved => Accuracy::Full,
+            SolverStatus::AlmostSolved => Accuracy::Reduced,
+            st @ (SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible) => {
+                return Err(SolveError::NoMechanism(st))
+            }
+            st @ (SolverStatus::DualInfeasible | SolverStatus::AlmostDualInfeasible) => {
+                return Err(SolveError::NoEquilibrium(st))
+            }
+            st @ (SolverStatus::MaxIterations | SolverStatus::MaxTime) => {
+                return Err(SolveError::Limit {
+                    status: st,
+                    iterations: sol.iterations,
+                })
+            }
+            st @ (SolverStatus::NumericalError
+            | SolverStatus::InsufficientProgress
+            | SolverStatus::CallbackTerminated
+            | SolverStatus::Unsolved) => return Err(SolveError::Numerical(st)),
+        };
+        if sol.x.iter().chain(&sol.z).any(|v| !v.is_finite()) {
+            return Err(SolveError::Numerical(sol.status));
+        }
+        let seconds = std::mem::take(&mut self.setup) + t0.elapsed().as_secs_f64();
+        Ok(Solution {
+            x: self.scaling.x(&sol.x),
+            z: self.scaling.z(&sol.z),
+            s: self.scaling.s(&sol.s),
+            objective: self.scaling.objective(sol.obj_val),
+            iterations: sol.iterations,
+            seconds,
+            accuracy,
+        })
+    }
+}
+
+/// Solves a program with the given settings, made unit-free with `units`.
 ///
 /// # Errors
 /// A [`SolveError`] for every status other than solved / almost solved.
-pub fn solve(prog: &ConicProgram, settings: &SolverSettings) -> Result<Solution, SolveError> {
-    let t0 = Instant::now();
-    let method = match settings.linear_solver {
-        LinearSolver::Qdldl => "qdldl",
-        LinearSolver::Faer => "faer",
-    };
-    let tol = settings.tolerance;
-    let s = DefaultSettingsBuilder::default()
-        .verbose(std::env::var_os("PFEM_SOLVER_VERBOSE").is_some())
-        .max_iter(settings.max_iter)
-        .tol_gap_abs(tol)
-        .tol_gap_rel(tol)
-        .tol_feas(tol)
-        .tol_ktratio(tol.sqrt().min(1e-4))
-        .direct_solve_method(method.to_string())
-        .build()
-        .map_err(|e| SolveError::BadInput(e.to_string()))?;
-    let cones: Vec<_> = prog.cones.iter().map(make_cone).collect();
-    let mut solver = DefaultSolver::new(&prog.p, &prog.q, &prog.a, &prog.b, &cones, s)
-        .map_err(|e| SolveError::BadInput(e.to_string()))?;
-    solver.solve();
-    let sol = &solver.solution;
-    let accuracy = match sol.status {
-        SolverStatus::Solved => Accuracy::Full,
-        SolverStatus::AlmostSolved => Accuracy::Reduced,
-        st @ (SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible) => {
-            return Err(SolveError::NoMechanism(st))
-        }
-        st @ (SolverStatus::DualInfeasible | SolverStatus::AlmostDualInfeasible) => {
-            return Err(SolveError::NoEquilibrium(st))
-        }
-        st @ (SolverStatus::MaxIterations | SolverStatus::MaxTime) => {
-            return Err(SolveError::Limit {
-                status: st,
-                iterations: sol.iterations,
-            })
-        }
-        st @ (SolverStatus::NumericalError
-        | SolverStatus::InsufficientProgress
-        | SolverStatus::CallbackTerminated
-        | SolverStatus::Unsolved) => return Err(SolveError::Numerical(st)),
-    };
-    if sol.x.iter().chain(&sol.z).any(|v| !v.is_finite()) {
-        return Err(SolveError::Numerical(sol.status));
-    }
-    Ok(Solution {
-        x: sol.x.clone(),
-        z: sol.z.clone(),
-        s: sol.s.clone(),
-        objective: sol.obj_val,
-        iterations: sol.iterations,
-        seconds: t0.elapsed().as_secs_f64(),
-        accuracy,
-    })
+pub fn solve(
+    prog: &ConicProgram,
+    settings: &SolverSettings,
+    units: &Units,
+) -> Result<Solution, SolveError> {
+    ProgramSolver::new(prog, settings, units)?.solve()
 }

@@ -31,6 +31,7 @@ use crate::assembly::MaterialForm;
 use crate::config::{Material, Scene};
 use crate::error::Error;
 use crate::parallel::Comm;
+use crate::solve::Units;
 use crate::state::State;
 
 /// What every step of a run shares: the scene, the decomposition, the
@@ -49,6 +50,8 @@ pub struct Context<'a> {
     /// Whether some material is pressure-dependent (non-associated), so the
     /// step runs the pressure iteration.
     pub lagged: bool,
+    /// The reference quantities that make each program unit-free.
+    pub units: Units,
 }
 
 impl<'a> Context<'a> {
@@ -73,6 +76,7 @@ impl<'a> Context<'a> {
             parts,
             comm,
             lagged: forms.iter().any(|m| m.pressure_dependent.is_some()),
+            units: Units::of(scene),
             cohesion: scene
                 .bodies
                 .iter()
@@ -123,10 +127,11 @@ pub fn solve_step(ctx: &Context, state: &State) -> Result<Solved, Error> {
     let split = timer.time(Phase::Mesh, || partition(ctx, state));
     let mesh = timer.time(Phase::Mesh, || remesh(ctx, state, split));
     let accepted = retry::halving(ctx, state, &mesh, |dt| {
+        let mut solver = solve::Reuse::default();
         let (asm, fields, iteration) = pressure::iterate(ctx, state, |p| {
             let asm = timer.time(Phase::Assemble, || assemble(ctx, state, &mesh, dt, p));
             let sol = timer.time(Phase::Solve, || {
-                solve::solve_on_root(ctx, &mesh, &asm.program)
+                solver.solve_on_root(ctx, &mesh, &asm.program)
             })?;
             let fields = timer.time(Phase::Solve, || {
                 recover::recover_on_root(ctx, state, &mesh, &asm, sol, dt, p)

@@ -5,7 +5,7 @@ use super::remesh::Mesh;
 use super::Context;
 use crate::parallel;
 use crate::program::ConicProgram;
-use crate::solve::{solve, Solution, SolveError};
+use crate::solve::{ProgramSolver, Solution, SolveError};
 
 /// Why a step's program could not be solved.
 #[derive(Debug, Clone)]
@@ -24,38 +24,69 @@ enum Status {
     Failed(String),
 }
 
-/// Solves `program` on rank 0 (`Some` solution there, `None` on the other
-/// ranks); the outcome is broadcast so that every rank takes the same
-/// decision.
-///
-/// # Errors
-/// [`Unsolved`] on every rank when the mesh is empty or the solver failed.
-pub fn solve_on_root(
-    ctx: &Context,
-    mesh: &Mesh,
-    program: &ConicProgram,
-) -> Result<Option<Solution>, Unsolved> {
-    let mut result = None;
-    let status = ctx.comm.is_root().then(|| {
-        if mesh.elements.is_empty() {
-            return Status::NoElements;
-        }
-        match solve(program, &ctx.scene.solver) {
-            Ok(sol) => {
-                result = Some(Ok(sol));
-                Status::Solved
+/// Rank 0's solver of one attempt (one Δt), kept across the passes of the
+/// pressure iteration: a pass whose program differs from the last one only
+/// in `q` is solved by the same solver after `update_q`.
+#[derive(Default)]
+pub struct Reuse {
+    last: Option<(ProgramSolver, ConicProgram)>,
+    /// Passes that were solved by an updated solver.
+    pub updated: u32,
+}
+
+impl Reuse {
+    /// Solves `program` on rank 0 (`Some` solution there, `None` on the
+    /// other ranks); the outcome is broadcast so that every rank takes the
+    /// same decision.
+    ///
+    /// # Errors
+    /// [`Unsolved`] on every rank when the mesh is empty or the solver failed.
+    pub fn solve_on_root(
+        &mut self,
+        ctx: &Context,
+        mesh: &Mesh,
+        program: &ConicProgram,
+    ) -> Result<Option<Solution>, Unsolved> {
+        let mut result = None;
+        let status = ctx.comm.is_root().then(|| {
+            if mesh.elements.is_empty() {
+                return Status::NoElements;
             }
-            Err(e) => {
-                let text = e.to_string();
-                result = Some(Err(e));
-                Status::Failed(text)
+            match self.solve(ctx, program) {
+                Ok(sol) => {
+                    result = Some(Ok(sol));
+                    Status::Solved
+                }
+                Err(e) => {
+                    let text = e.to_string();
+                    result = Some(Err(e));
+                    Status::Failed(text)
+                }
+            }
+        });
+        match (parallel::broadcast(ctx.comm, status), result) {
+            (Status::Solved, sol) => Ok(sol.and_then(Result::ok)),
+            (Status::NoElements, _) => Err(Unsolved::NoElements),
+            (Status::Failed(_), Some(Err(e))) => Err(Unsolved::Failed(e)),
+            (Status::Failed(text), _) => Err(Unsolved::Failed(SolveError::OnRoot(text))),
+        }
+    }
+
+    fn solve(&mut self, ctx: &Context, program: &ConicProgram) -> Result<Solution, SolveError> {
+        match self.last.take() {
+            Some((mut solver, last)) if program.same_but_q(&last) => {
+                solver.update_q(&program.q)?;
+                self.updated += 1;
+                let sol = solver.solve();
+                self.last = Some((solver, last));
+                sol
+            }
+            _ => {
+                let mut solver = ProgramSolver::new(program, &ctx.scene.solver, &ctx.units)?;
+                let sol = solver.solve();
+                self.last = Some((solver, program.clone()));
+                sol
             }
         }
-    });
-    match (parallel::broadcast(ctx.comm, status), result) {
-        (Status::Solved, sol) => Ok(sol.and_then(Result::ok)),
-        (Status::NoElements, _) => Err(Unsolved::NoElements),
-        (Status::Failed(_), Some(Err(e))) => Err(Unsolved::Failed(e)),
-        (Status::Failed(text), _) => Err(Unsolved::Failed(SolveError::OnRoot(text))),
     }
 }

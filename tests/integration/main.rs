@@ -21,3 +21,4 @@ mod partition_mesh;
 mod parts_dynamic;
 mod penetration;
 mod resume;
+mod units;

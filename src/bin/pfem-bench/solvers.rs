@@ -57,13 +57,14 @@ pub fn run(args: &Args, out: &Path) -> Result<(), pfem::Error> {
         let state = State::new(&s);
         let ctx = Context::new(&s, 1, &pfem::parallel::Serial);
         let (mesh, prep) = prepare(&ctx, &state, s.time.dt, &state.particles.mean_stress);
+        let units = ctx.units;
         for (k, ls) in [LinearSolver::Qdldl, LinearSolver::Faer]
             .into_iter()
             .enumerate()
         {
             s.solver.linear_solver = ls;
             let sol =
-                pfem::solve::solve(&prep.program, &s.solver).map_err(|e| pfem::Error::Solve {
+                pfem::solve::solve(&prep.program, &s.solver, &units).map_err(|e| pfem::Error::Solve {
                     step: 1,
                     time: 0.0,
                     source: e,
