@@ -156,7 +156,9 @@ pub struct SolverSettings {
     pub linear_solver: LinearSolver,
     /// Threads of the faer factorisation (≥ 1; QDLDL uses one).
     pub threads: u32,
-    /// Iterative refinement of each KKT solve.
+    /// Iterative refinement of each KKT solve (default off: it triples the
+    /// triangular solves and moves no reported figure beyond the tolerances
+    /// it is set against, BENCHMARKS.md "Solver settings").
     pub refinement: bool,
     /// Feasibility and gap tolerance (on the unit-free program).
     pub tolerance: f64,
@@ -169,7 +171,7 @@ impl Default for SolverSettings {
         Self {
             linear_solver: LinearSolver::Auto,
             threads: 1,
-            refinement: true,
+            refinement: false,
             tolerance: 1e-8,
             max_iter: 200,
         }

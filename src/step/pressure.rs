@@ -32,9 +32,22 @@ impl PressureIteration {
     }
 }
 
+/// Residual differences kept by the Anderson mixing of the pressure
+/// iteration.
+const ANDERSON_DEPTH: usize = 2;
+
 /// Runs `pass` with the state's lagged pressure, then (non-associated
-/// materials only) again with each pass's recovered mean stress until it
-/// converges or the cap is reached; returns the last pass's value.
+/// materials only) again until the recovered mean stress `G(p)` differs
+/// from the pressure `p` it was solved with by at most
+/// [`PRESSURE_TOLERANCE`] of its largest magnitude, or the cap is reached;
+/// returns the last pass's value.
+///
+/// The fixed point `p = G(p)` is accelerated by Anderson mixing
+/// ([`Anderson`]): the next pressure is the combination of the last
+/// passes' outputs whose residuals `G(p) − p` cancel best, which is plain
+/// substitution `p ← G(p)` on the second pass and whenever the residual
+/// grows. The converged answer is the same: a pass is accepted by the same
+/// test on its own input and output.
 ///
 /// # Errors
 /// The error of the pass that failed, as it is.
@@ -44,6 +57,7 @@ pub fn iterate<T, E>(
     mut pass: impl FnMut(&[f64]) -> Result<(T, StepResult), E>,
 ) -> Result<(T, StepResult, PressureIteration), E> {
     let mut pressure = state.particles.mean_stress.clone();
+    let mut mixing = Anderson::default();
     let mut passes = 0;
     loop {
         let (value, res) = pass(&pressure)?;
@@ -72,6 +86,127 @@ pub fn iterate<T, E>(
         if change <= PRESSURE_TOLERANCE || passes >= MAX_PRESSURE_ITERATIONS {
             return Ok((value, res, PressureIteration { passes, change }));
         }
-        pressure.clone_from(&res.mean_stress);
+        pressure = mixing.next(&pressure, &res.mean_stress);
+    }
+}
+
+/// Anderson mixing (type II, depth [`ANDERSON_DEPTH`]) of a fixed-point
+/// iteration `p ← G(p)`: with residuals `f = G(p) − p` and the differences
+/// `ΔF`, `ΔG` of the last passes, the next iterate is `G(p) − ΔG γ` where
+/// `γ` minimises `‖f − ΔF γ‖₂` (Walker & Ni 2011).
+#[derive(Debug, Default)]
+pub struct Anderson {
+    /// The last pass's residual and output.
+    last: Option<(Vec<f64>, Vec<f64>)>,
+    /// Differences of residuals and outputs, oldest first.
+    history: Vec<(Vec<f64>, Vec<f64>)>,
+}
+
+impl Anderson {
+    /// The next iterate after a pass mapped `p` to `g`.
+    pub fn next(&mut self, p: &[f64], g: &[f64]) -> Vec<f64> {
+        let f: Vec<f64> = g.iter().zip(p).map(|(g, p)| g - p).collect();
+        if let Some((f0, g0)) = self.last.take() {
+            if norm2(&f) >= norm2(&f0) {
+                // Not contracting: start again from plain substitution.
+                self.history.clear();
+            } else {
+                let df = f.iter().zip(&f0).map(|(a, b)| a - b).collect();
+                let dg = g.iter().zip(&g0).map(|(a, b)| a - b).collect();
+                if self.history.len() == ANDERSON_DEPTH {
+                    self.history.remove(0);
+                }
+                self.history.push((df, dg));
+            }
+        }
+        let gamma = least_squares(&self.history, &f);
+        let mut next = g.to_vec();
+        for ((_, dg), c) in self.history.iter().zip(&gamma) {
+            for (x, d) in next.iter_mut().zip(dg) {
+                *x -= c * d;
+            }
+        }
+        self.last = Some((f, g.to_vec()));
+        next
+    }
+}
+
+fn norm2(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum()
+}
+
+/// `γ` minimising `‖f − Σ γ_i ΔF_i‖₂` by the normal equations (at most
+/// [`ANDERSON_DEPTH`] unknowns); all zeros where they are singular.
+fn least_squares(history: &[(Vec<f64>, Vec<f64>)], f: &[f64]) -> Vec<f64> {
+    let k = history.len();
+    let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+    let mut m = vec![[0.0; ANDERSON_DEPTH + 1]; k];
+    for i in 0..k {
+        for j in 0..k {
+            m[i][j] = dot(&history[i].0, &history[j].0);
+        }
+        m[i][k] = dot(&history[i].0, f);
+    }
+    // Gaussian elimination with partial pivoting on the k × k system.
+    for c in 0..k {
+        let piv = (c..k)
+            .max_by(|&a, &b| m[a][c].abs().total_cmp(&m[b][c].abs()))
+            .expect("a row");
+        m.swap(c, piv);
+        let d = m[c][c];
+        if d.abs() <= 1e-14 * m[c].iter().take(k).fold(0.0f64, |x, y| x.max(y.abs())) || d == 0.0 {
+            return vec![0.0; k];
+        }
+        for r in c + 1..k {
+            let factor = m[r][c] / d;
+            for j in c..=k {
+                m[r][j] -= factor * m[c][j];
+            }
+        }
+    }
+    let mut gamma = vec![0.0; k];
+    for c in (0..k).rev() {
+        let mut v = m[c][k];
+        for j in c + 1..k {
+            v -= m[c][j] * gamma[j];
+        }
+        gamma[c] = v / m[c][c];
+    }
+    gamma
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A linear contraction `G(p) = A p + b` with a slow mode: plain
+    /// substitution needs many passes, Anderson mixing of depth 2 solves a
+    /// 2-D linear map exactly in a few.
+    #[test]
+    fn anderson_mixing_converges_faster_than_substitution_to_the_same_point() {
+        let g = |p: &[f64]| vec![0.9 * p[0] + 0.05 * p[1] + 1.0, -0.1 * p[0] + 0.5 * p[1] - 2.0];
+        // Fixed point of G.
+        let (a, b, c, d) = (0.1, -0.05, 0.1, 0.5);
+        let det = a * d - b * c;
+        let exact = [(1.0 * d - b * -2.0) / det, (a * -2.0 - c * 1.0) / det];
+        let passes = |accelerate: bool| {
+            let (mut p, mut mixing) = (vec![0.0, 0.0], Anderson::default());
+            for n in 1..1000 {
+                let out = g(&p);
+                let err = (out[0] - p[0]).abs().max((out[1] - p[1]).abs());
+                if err < 1e-10 {
+                    return (n, p);
+                }
+                p = if accelerate { mixing.next(&p, &out) } else { out };
+            }
+            panic!("no convergence");
+        };
+        let (slow, p_slow) = passes(false);
+        let (fast, p_fast) = passes(true);
+        assert!(fast * 4 < slow, "Anderson {fast} passes, substitution {slow}");
+        for i in 0..2 {
+            assert!((p_fast[i] - exact[i]).abs() < 1e-8, "{p_fast:?} {exact:?}");
+            assert!((p_slow[i] - exact[i]).abs() < 1e-8);
+        }
     }
 }

@@ -2,87 +2,166 @@
 
 use crate::common::{create_dir, write_table};
 use crate::table::Markdown;
-use pfem::config::{LinearSolver, Scene};
+use pfem::config::{LinearSolver, Scene, SolverSettings};
 use pfem::output::{line_chart, Curve};
 use pfem::state::State;
 use pfem::step::{prepare, Context};
 use std::path::{Path, PathBuf};
 
-/// Clarabel's QDLDL against faer's sparse LDLᵀ.
+/// Clarabel's linear solvers and settings on the same footing programs.
 ///
-/// Both linear solvers on the same footing programs (uniform clouds), solve
-/// time against problem size. Writes OUT/solvers.md and OUT/solvers.png.
+/// QDLDL and faer (one and two threads), each with iterative refinement on
+/// and off, and the default solver at looser tolerances, on uniform clouds
+/// of the Tresca footing: solve time, IPM iterations and the change of the
+/// objective (the limit load's power, N_c·c·B·V) against a reference solve
+/// at tolerance 1e-10 with refinement. Writes OUT/solvers.md and
+/// OUT/solvers.png (solve time against KKT size per setting).
 #[derive(clap::Args)]
 pub struct Args {
     /// Base scene.
     #[arg(long, default_value = "configs/footing_tresca.toml")]
     scene: PathBuf,
-    /// Include the largest program (slow): h = 0.05.
-    #[arg(long)]
-    full: bool,
+    /// Particle spacings of the uniform clouds.
+    #[arg(long, value_delimiter = ',', default_value = "0.2,0.1,0.07")]
+    spacings: Vec<f64>,
+    /// Solves of each setting (the table gives the fastest, and the spread).
+    #[arg(long, default_value_t = 2)]
+    repeat: usize,
 }
+
+/// One setting of the sweep.
+struct Setting {
+    name: &'static str,
+    linear_solver: LinearSolver,
+    threads: u32,
+    refinement: bool,
+    tolerance: f64,
+}
+
+const SETTINGS: [Setting; 7] = [
+    Setting {
+        name: "qdldl refine 1e-8",
+        linear_solver: LinearSolver::Qdldl,
+        threads: 1,
+        refinement: true,
+        tolerance: 1e-8,
+    },
+    Setting {
+        name: "qdldl 1e-8",
+        linear_solver: LinearSolver::Qdldl,
+        threads: 1,
+        refinement: false,
+        tolerance: 1e-8,
+    },
+    Setting {
+        name: "faer×1 refine 1e-8",
+        linear_solver: LinearSolver::Faer,
+        threads: 1,
+        refinement: true,
+        tolerance: 1e-8,
+    },
+    Setting {
+        name: "faer×1 1e-8",
+        linear_solver: LinearSolver::Faer,
+        threads: 1,
+        refinement: false,
+        tolerance: 1e-8,
+    },
+    Setting {
+        name: "faer×2 1e-8",
+        linear_solver: LinearSolver::Faer,
+        threads: 2,
+        refinement: false,
+        tolerance: 1e-8,
+    },
+    Setting {
+        name: "faer×1 1e-7",
+        linear_solver: LinearSolver::Faer,
+        threads: 1,
+        refinement: false,
+        tolerance: 1e-7,
+    },
+    Setting {
+        name: "faer×1 1e-6",
+        linear_solver: LinearSolver::Faer,
+        threads: 1,
+        refinement: false,
+        tolerance: 1e-6,
+    },
+];
 
 pub fn run(args: &Args, out: &Path) -> Result<(), pfem::Error> {
     let base = Scene::load(&args.scene)?;
-    let sizes: &[f64] = if args.full {
-        &[0.2, 0.1, 0.07, 0.05]
-    } else {
-        &[0.2, 0.1, 0.07]
-    };
     create_dir(out)?;
     let mut table = Markdown::new(&[
         "h",
-        "elements",
         "unknowns",
-        "rows",
-        "solver",
+        "KKT rows",
+        "setting",
         "iterations",
-        "solve s",
-        "N_c",
+        "solve s (min)",
+        "spread",
+        "objective change",
     ]);
-    let mut series = vec![
-        Curve {
-            name: "qdldl".into(),
+    let mut series: Vec<Curve> = SETTINGS
+        .iter()
+        .map(|s| Curve {
+            name: s.name.into(),
             points: vec![],
-        },
-        Curve {
-            name: "faer".into(),
-            points: vec![],
-        },
-    ];
-    for &h in sizes {
+        })
+        .collect();
+    let failed = |e| pfem::Error::Solve {
+        step: 1,
+        time: 0.0,
+        source: e,
+    };
+    for &h in &args.spacings {
         let mut s = base.clone();
         s.bodies[0].spacing = h;
         s.bodies[0].refine.clear();
         let state = State::new(&s);
         let ctx = Context::new(&s, 1, &pfem::parallel::Serial);
-        let (mesh, prep) = prepare(&ctx, &state, s.time.dt, &state.particles.mean_stress);
-        let units = ctx.units;
-        for (k, ls) in [LinearSolver::Qdldl, LinearSolver::Faer]
-            .into_iter()
-            .enumerate()
-        {
-            s.solver.linear_solver = ls;
-            let sol =
-                pfem::solve::solve(&prep.program, &s.solver, &units).map_err(|e| pfem::Error::Solve {
-                    step: 1,
-                    time: 0.0,
-                    source: e,
-                })?;
+        let (_, prep) = prepare(&ctx, &state, s.time.dt, &state.particles.mean_stress);
+        let prog = &prep.program;
+        let reference = SolverSettings {
+            linear_solver: LinearSolver::Qdldl,
+            tolerance: 1e-10,
+            ..SolverSettings::default()
+        };
+        let exact = pfem::solve::solve(prog, &reference, &ctx.units)
+            .map_err(failed)?
+            .objective;
+        let kkt = prog.n() + prog.m();
+        for (k, set) in SETTINGS.iter().enumerate() {
+            let settings = SolverSettings {
+                linear_solver: set.linear_solver,
+                threads: set.threads,
+                refinement: set.refinement,
+                tolerance: set.tolerance,
+                ..SolverSettings::default()
+            };
+            let mut times = Vec::new();
+            let mut last = None;
+            for _ in 0..args.repeat.max(1) {
+                let sol = pfem::solve::solve(prog, &settings, &ctx.units).map_err(failed)?;
+                times.push(sol.seconds);
+                last = Some(sol);
+                eprint!(".");
+            }
+            let sol = last.expect("one solve");
+            let fastest = times.iter().copied().fold(f64::INFINITY, f64::min);
+            let slowest = times.iter().copied().fold(0.0, f64::max);
             table.row(&[
                 format!("{h}"),
-                format!("{}", mesh.elements.len()),
-                format!("{}", prep.program.n()),
-                format!("{}", prep.program.m()),
-                format!("{ls:?}"),
+                format!("{}", prog.n()),
+                format!("{kkt}"),
+                set.name.to_string(),
                 format!("{}", sol.iterations),
-                format!("{:.2}", sol.seconds),
-                format!("{:.4}", sol.objective),
+                format!("{fastest:.3}"),
+                format!("{:.0} %", 100.0 * (slowest / fastest - 1.0)),
+                format!("{:.1e}", (sol.objective - exact).abs() / exact.abs()),
             ]);
-            series[k]
-                .points
-                .push((prep.program.n() as f64, sol.seconds));
-            eprint!(".");
+            series[k].points.push((kkt as f64, fastest));
         }
     }
     eprintln!();
@@ -91,8 +170,8 @@ pub fn run(args: &Args, out: &Path) -> Result<(), pfem::Error> {
     let png = out.join("solvers.png");
     line_chart(
         &png,
-        "Clarabel linear solvers on the footing program",
-        "unknowns",
+        "Clarabel settings on the footing program",
+        "KKT rows (unknowns + constraints)",
         "solve time [s]",
         &series,
         true,
