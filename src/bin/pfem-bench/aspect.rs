@@ -1,6 +1,6 @@
 //! `pfem-bench aspect`.
 
-use crate::common::{create_dir, quiet, run_timed, write_table};
+use crate::common::{create_dir, power_law, quiet, run_timed, write_table};
 use crate::table::Markdown;
 use pfem::config::{Scene, Shape};
 use pfem::output::{line_chart, Curve};
@@ -219,14 +219,10 @@ fn prefactor(points: &[(f64, f64)], n: f64) -> f64 {
     sxy / sxx
 }
 
-/// Least-squares slope of `ln y` against `ln x`: the exponent of a power law.
+/// Least-squares slope of `ln y` against `ln x`: the exponent of a power law
+/// ([`power_law`]; NaN where it has none).
 fn exponent(points: &[(f64, f64)]) -> f64 {
-    let m = points.len() as f64;
-    let (lx, ly): (Vec<f64>, Vec<f64>) = points.iter().map(|&(x, y)| (x.ln(), y.ln())).unzip();
-    let (mx, my) = (lx.iter().sum::<f64>() / m, ly.iter().sum::<f64>() / m);
-    let sxy: f64 = lx.iter().zip(&ly).map(|(x, y)| (x - mx) * (y - my)).sum();
-    let sxx: f64 = lx.iter().map(|x| (x - mx) * (x - mx)).sum();
-    sxy / sxx
+    power_law(points).map_or(f64::NAN, |(_, b)| b)
 }
 
 #[cfg(test)]

@@ -1,5 +1,5 @@
 //! What the benchmarks share: the output folder, a scene's quiet copy, a
-//! timed run, and writing files.
+//! timed run, writing files, and the power-law fit.
 
 use crate::records::Summary;
 use pfem::config::Scene;
@@ -65,5 +65,59 @@ pub fn io_err(path: &Path) -> impl Fn(std::io::Error) -> pfem::Error + '_ {
     move |e| pfem::Error::Io {
         path: path.to_path_buf(),
         source: e,
+    }
+}
+
+/// Least-squares fit of `t = a·N^b` on log–log axes (`ln t = ln a + b ln
+/// N`) to `(N, t)` points: `(a, b)`, or `None` with fewer than two distinct
+/// N or a value that is not positive and finite.
+pub fn power_law(points: &[(f64, f64)]) -> Option<(f64, f64)> {
+    let usable = |x: f64| x.is_finite() && x > 0.0;
+    if !points.iter().all(|&(n, t)| usable(n) && usable(t)) {
+        return None;
+    }
+    let logs: Vec<(f64, f64)> = points.iter().map(|&(n, t)| (n.ln(), t.ln())).collect();
+    let k = logs.len() as f64;
+    let mx = logs.iter().map(|p| p.0).sum::<f64>() / k;
+    let my = logs.iter().map(|p| p.1).sum::<f64>() / k;
+    let sxx: f64 = logs.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    let sxy: f64 = logs.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    if sxx <= 0.0 {
+        return None;
+    }
+    let b = sxy / sxx;
+    Some(((my - b * mx).exp(), b))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::power_law;
+
+    #[test]
+    fn an_exact_power_law_gives_back_its_exponent() {
+        let (a, b) = (3.7e-7, 1.37);
+        let pts: Vec<(f64, f64)> = [2000.0, 4000.0, 8000.0, 16000.0, 32000.0]
+            .iter()
+            .map(|&n: &f64| (n, a * n.powf(b)))
+            .collect();
+        let (fa, fb) = power_law(&pts).expect("five sizes fit");
+        assert!((fb - b).abs() < 1e-12, "b = {fb}");
+        assert!((fa / a - 1.0).abs() < 1e-10, "a = {fa}");
+    }
+
+    #[test]
+    fn the_fit_is_the_least_squares_line_through_scattered_points() {
+        // ln t = 0, 1, 1 at ln N = 0, 1, 2: slope 1/2, intercept 2/3 − 1/2.
+        let e = std::f64::consts::E;
+        let (a, b) = power_law(&[(1.0, 1.0), (e, e), (e * e, e)]).expect("fits");
+        assert!((b - 0.5).abs() < 1e-12 && (a.ln() - 1.0 / 6.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn no_fit_without_two_sizes_or_with_a_zero_time() {
+        assert_eq!(power_law(&[]), None);
+        assert_eq!(power_law(&[(1000.0, 1.0)]), None);
+        assert_eq!(power_law(&[(1000.0, 1.0), (1000.0, 2.0)]), None);
+        assert_eq!(power_law(&[(1000.0, 1.0), (2000.0, 0.0)]), None);
     }
 }

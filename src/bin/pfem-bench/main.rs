@@ -13,6 +13,7 @@ mod footing;
 mod ranks;
 mod records;
 mod repose;
+mod scaling;
 mod solvers;
 mod table;
 
@@ -42,6 +43,7 @@ enum Bench {
     Aspect(aspect::Args),
     Repose(repose::Args),
     Ranks(ranks::Args),
+    Scaling(scaling::Args),
 }
 
 fn main() -> std::process::ExitCode {
@@ -55,6 +57,7 @@ fn main() -> std::process::ExitCode {
         Bench::Aspect(args) => aspect::run(args, out),
         Bench::Repose(args) => repose::run(args, out),
         Bench::Ranks(args) => ranks::run(args, out),
+        Bench::Scaling(args) => scaling::run(args, out),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
@@ -85,12 +88,20 @@ mod tests {
         assert!(ok("pfem-bench aspect --full"));
         assert!(ok("pfem-bench repose --full"));
         assert!(ok("pfem-bench ranks --max-ranks 2 --pfem p"));
+        assert!(ok(
+            "pfem-bench scaling --max-particles 2000 --sizes 1000,2000"
+        ));
+        assert!(ok(
+            "pfem-bench scaling --static-scene s.toml --dynamic-steps 3"
+        ));
         assert!(!ok("pfem-bench column --scene x.toml"));
         assert!(!ok("pfem-bench column --full"));
         assert!(!ok("pfem-bench failure-plane --full"));
         assert!(!ok("pfem-bench aspect --scene x.toml"));
         assert!(!ok("pfem-bench repose --max-ranks 2"));
         assert!(!ok("pfem-bench ranks --full"));
+        assert!(!ok("pfem-bench scaling --scene x.toml"));
+        assert!(!ok("pfem-bench scaling --sizes 1k"));
         assert!(!ok("pfem-bench nonesuch"));
     }
 

@@ -41,6 +41,16 @@ impl Summary {
         self.0.unknowns
     }
 
+    /// Rows of the last program.
+    pub fn rows(&self) -> usize {
+        self.0.rows
+    }
+
+    /// Non-zeros of the last program's A.
+    pub fn nonzeros(&self) -> usize {
+        self.0.nonzeros
+    }
+
     /// Steps taken.
     pub fn steps(&self) -> usize {
         self.0.steps
@@ -148,6 +158,26 @@ impl History {
             .sum()
     }
 
+    /// Steps recorded.
+    pub fn steps(&self) -> usize {
+        self.0.records.len()
+    }
+
+    /// Interior-point iterations over the run: those of each step's
+    /// accepted solve (its last pressure pass).
+    pub fn ipm_iterations(&self) -> f64 {
+        self.0
+            .records
+            .iter()
+            .map(|r| f64::from(r.ipm_iterations))
+            .sum()
+    }
+
+    /// Δt retries over the run.
+    pub fn retries(&self) -> u64 {
+        self.0.records.iter().map(|r| u64::from(r.retries)).sum()
+    }
+
     /// Steps whose pressure iteration ended with the lagged pressure still
     /// moving by more than `tolerance`.
     pub fn unconverged_steps(&self, tolerance: f64) -> usize {
@@ -181,6 +211,16 @@ impl Timings {
     /// Seconds in the solver on rank 0.
     pub fn seconds_solve(&self) -> f64 {
         self.0.seconds_solve
+    }
+
+    /// Rank 0's seconds per phase over the run.
+    pub fn phases(&self) -> pfem::step::Timings {
+        pfem::step::Timings {
+            mesh: self.0.seconds_mesh,
+            assemble: self.0.seconds_assemble,
+            solve: self.0.seconds_solve,
+            output: self.0.seconds_output,
+        }
     }
 
     /// Mesh + assembly seconds of the slowest rank.
@@ -237,5 +277,6 @@ mod tests {
             ),
             (3.0, 1.0, 1.5)
         );
+        assert_eq!(t.phases().as_array(), [0.5, 0.25, 1.0, 0.0]);
     }
 }
