@@ -156,10 +156,9 @@ pub struct SolverSettings {
     pub linear_solver: LinearSolver,
     /// Threads of the faer factorisation (≥ 1; QDLDL uses one).
     pub threads: u32,
-    /// Iterative refinement of each KKT solve (default off: it triples the
-    /// triangular solves and moves no reported figure beyond the tolerances
-    /// it is set against, BENCHMARKS.md "Solver settings").
-    pub refinement: bool,
+    /// Iterative refinement of each KKT solve; unset: on only for
+    /// tolerances below [`REFINE_BELOW_TOLERANCE`] ([`Self::refines`]).
+    pub refinement: Option<bool>,
     /// Feasibility and gap tolerance (on the unit-free program).
     pub tolerance: f64,
     /// Maximum number of interior-point iterations.
@@ -171,10 +170,25 @@ impl Default for SolverSettings {
         Self {
             linear_solver: LinearSolver::Auto,
             threads: 1,
-            refinement: false,
+            refinement: None,
             tolerance: 1e-8,
             max_iter: 200,
         }
+    }
+}
+
+/// Tolerances below this get iterative refinement unless the scene says
+/// otherwise: Clarabel regularises each KKT matrix by 1e-8, and only
+/// refinement solves the unregularised system more accurately than that
+/// (BENCHMARKS.md "Solver settings").
+pub const REFINE_BELOW_TOLERANCE: f64 = 1e-8;
+
+impl SolverSettings {
+    /// Whether each KKT solve is refined: `refinement`, or by default only
+    /// for tolerances below [`REFINE_BELOW_TOLERANCE`].
+    pub fn refines(&self) -> bool {
+        self.refinement
+            .unwrap_or(self.tolerance < REFINE_BELOW_TOLERANCE)
     }
 }
 

@@ -129,7 +129,7 @@ impl ProgramSolver {
             .tol_ktratio(tol.sqrt().min(1e-4))
             .direct_solve_method(method.to_string())
             .max_threads(settings.threads)
-            .iterative_refinement_enable(settings.refinement)
+            .iterative_refinement_enable(settings.refines())
             // Data updates (`update_q`) need the problem as given.
             .presolve_enable(false)
             .build()

@@ -56,7 +56,11 @@ impl Units {
             .iter()
             .filter(|r| r.motion == MotionKind::Prescribed)
             .flat_map(|r| {
-                let table = r.velocity_table.iter().flatten().map(|row| row[1].hypot(row[2]));
+                let table = r
+                    .velocity_table
+                    .iter()
+                    .flatten()
+                    .map(|row| row[1].hypot(row[2]));
                 std::iter::once(r.velocity[0].hypot(r.velocity[1])).chain(table)
             })
             .fold(0.0, f64::max);
@@ -120,7 +124,9 @@ impl Scaling {
             let rows = g.row..g.row + g.cone.dim();
             let mut r = largest[rows.clone()].iter().copied().fold(0.0, f64::max);
             if r == 0.0 {
-                r = prog.b[rows.clone()].iter().fold(0.0f64, |m, b| m.max(b.abs()));
+                r = prog.b[rows.clone()]
+                    .iter()
+                    .fold(0.0f64, |m, b| m.max(b.abs()));
             }
             if r > 0.0 && r.is_finite() {
                 row[rows].fill(r);
@@ -300,7 +306,10 @@ mod tests {
                 r += prog.a.nzval[k] * z[prog.a.rowval[k]];
             }
             let expected = scaled_res[j] * sc.objective / sc.col[j];
-            assert!((r - expected).abs() < 1e-12 * (1.0 + r.abs()), "{r} {expected}");
+            assert!(
+                (r - expected).abs() < 1e-12 * (1.0 + r.abs()),
+                "{r} {expected}"
+            );
         }
     }
 

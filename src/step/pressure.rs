@@ -184,7 +184,12 @@ mod tests {
     /// 2-D linear map exactly in a few.
     #[test]
     fn anderson_mixing_converges_faster_than_substitution_to_the_same_point() {
-        let g = |p: &[f64]| vec![0.9 * p[0] + 0.05 * p[1] + 1.0, -0.1 * p[0] + 0.5 * p[1] - 2.0];
+        let g = |p: &[f64]| {
+            vec![
+                0.9 * p[0] + 0.05 * p[1] + 1.0,
+                -0.1 * p[0] + 0.5 * p[1] - 2.0,
+            ]
+        };
         // Fixed point of G.
         let (a, b, c, d) = (0.1, -0.05, 0.1, 0.5);
         let det = a * d - b * c;
@@ -197,13 +202,20 @@ mod tests {
                 if err < 1e-10 {
                     return (n, p);
                 }
-                p = if accelerate { mixing.next(&p, &out) } else { out };
+                p = if accelerate {
+                    mixing.next(&p, &out)
+                } else {
+                    out
+                };
             }
             panic!("no convergence");
         };
         let (slow, p_slow) = passes(false);
         let (fast, p_fast) = passes(true);
-        assert!(fast * 4 < slow, "Anderson {fast} passes, substitution {slow}");
+        assert!(
+            fast * 4 < slow,
+            "Anderson {fast} passes, substitution {slow}"
+        );
         for i in 0..2 {
             assert!((p_fast[i] - exact[i]).abs() < 1e-8, "{p_fast:?} {exact:?}");
             assert!((p_slow[i] - exact[i]).abs() < 1e-8);

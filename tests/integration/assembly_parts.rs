@@ -45,8 +45,18 @@ fn program_from_three_parts_is_byte_identical_to_one_part() {
 fn solution_from_three_parts_is_byte_identical_to_one_part() {
     let s = scene();
     let state = State::new(&s);
-    let a = solve(&prepared(&s, &state, 1).1.program, &s.solver, &pfem::solve::Units::of(&s)).unwrap();
-    let b = solve(&prepared(&s, &state, 3).1.program, &s.solver, &pfem::solve::Units::of(&s)).unwrap();
+    let a = solve(
+        &prepared(&s, &state, 1).1.program,
+        &s.solver,
+        &pfem::solve::Units::of(&s),
+    )
+    .unwrap();
+    let b = solve(
+        &prepared(&s, &state, 3).1.program,
+        &s.solver,
+        &pfem::solve::Units::of(&s),
+    )
+    .unwrap();
     let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
     assert_eq!(bits(&a.x), bits(&b.x));
     assert_eq!(bits(&a.z), bits(&b.z));

@@ -20,7 +20,8 @@ fn bearing_capacity_factor_is_the_same_over_eighteen_decades_of_cohesion() {
         s.materials[0].cohesion = c;
         s.name = format!("footing_c{c:e}");
         let sum = run_in_process(&s, &fresh_dir("units", &s.name), 1);
-        sum.bearing_capacity_factor.expect("bearing-capacity report")
+        sum.bearing_capacity_factor
+            .expect("bearing-capacity report")
     };
     let unit = factor(1.0);
     assert!(unit > 4.0, "the footing carries load: N_c = {unit}");
@@ -52,7 +53,10 @@ fn column_motion_is_the_same_for_any_density() {
     let (ke, runout) = run(1.0);
     assert!(ke > 0.0, "the column moves");
     let (ke_light, runout_light) = run(1e-9);
-    assert!(rel(ke_light, ke) < 1e-6, "kinetic energy/ρ {ke_light} against {ke}");
+    assert!(
+        rel(ke_light, ke) < 1e-6,
+        "kinetic energy/ρ {ke_light} against {ke}"
+    );
     assert!(
         rel(runout_light, runout) < 1e-9,
         "runout {runout_light} against {runout}"

@@ -82,7 +82,9 @@ mod tests {
     fn each_benchmark_takes_only_its_own_options() {
         let ok = |line: &str| Cli::try_parse_from(line.split_whitespace()).is_ok();
         assert!(ok("pfem-bench footing --scene x.toml --full"));
-        assert!(ok("pfem-bench solvers --scene x.toml --full"));
+        assert!(ok(
+            "pfem-bench solvers --scene x.toml --spacings 0.2,0.1 --repeat 3"
+        ));
         assert!(ok("pfem-bench --out o column"));
         assert!(ok("pfem-bench failure-plane --out o"));
         assert!(ok("pfem-bench aspect --full"));

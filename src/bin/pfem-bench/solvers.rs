@@ -136,7 +136,7 @@ pub fn run(args: &Args, out: &Path) -> Result<(), pfem::Error> {
             let settings = SolverSettings {
                 linear_solver: set.linear_solver,
                 threads: set.threads,
-                refinement: set.refinement,
+                refinement: Some(set.refinement),
                 tolerance: set.tolerance,
                 ..SolverSettings::default()
             };
