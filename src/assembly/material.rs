@@ -126,6 +126,16 @@ impl MaterialForm {
         }
     }
 
+    /// Whether a stress point's rows (not only its objective) change with
+    /// the lagged pressure: a cohesive cut-off at ψ = 0, whose form is
+    /// built per point from its strength ([`MaterialForm::point_form`]),
+    /// where ψ is 0 or may fall to 0 with the plastic strain.
+    pub fn rows_depend_on_pressure(&self) -> bool {
+        self.pressure_dependent.is_some_and(|(c, phi, psi)| {
+            c > 0.0 && phi > 0.0 && (psi == 0.0 || self.dilatancy_strain.is_some())
+        })
+    }
+
     /// Scale of the unit dissipation form at a stress point with lagged
     /// mean stress `p` (tension positive), for pressure-dependent
     /// materials: `k = max(0, c·cosφ − p·sinφ)` for ψ = 0, the ψ-cone's

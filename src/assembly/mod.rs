@@ -197,6 +197,32 @@ pub fn assemble_elements<E: VelocityElement>(
     pressure: &(dyn Fn(u64) -> f64 + Sync),
     plastic: &(dyn Fn(u64) -> f64 + Sync),
 ) -> PartAssembly {
+    element_blocks::<E>(elements, materials, params, pressure, plastic, true)
+}
+
+/// The objective terms of [`assemble_elements`] alone, the same terms in
+/// the same order (no rows): what a pass of the pressure iteration changes
+/// when no material's rows depend on the pressure
+/// ([`MaterialForm::rows_depend_on_pressure`]).
+pub fn element_objective<E: VelocityElement>(
+    elements: &[Element],
+    materials: &[MaterialForm],
+    params: &StepParams,
+    pressure: &(dyn Fn(u64) -> f64 + Sync),
+    plastic: &(dyn Fn(u64) -> f64 + Sync),
+) -> Vec<ColTerm> {
+    element_blocks::<E>(elements, materials, params, pressure, plastic, false).cols
+}
+
+/// [`assemble_elements`], the rows only where `rows` is set.
+fn element_blocks<E: VelocityElement>(
+    elements: &[Element],
+    materials: &[MaterialForm],
+    params: &StepParams,
+    pressure: &(dyn Fn(u64) -> f64 + Sync),
+    plastic: &(dyn Fn(u64) -> f64 + Sync),
+    rows: bool,
+) -> PartAssembly {
     let mut out = PartAssembly::default();
     let mut ops = [0.0; OPS_LEN];
     for e in elements {
@@ -209,7 +235,10 @@ pub fn assemble_elements<E: VelocityElement>(
                 E::point_value(&e.key, k, pressure),
                 E::point_value(&e.key, k, plastic),
             );
-            assemble_point(&mut out, e, k as u8, ebar, E::COLS, &point_form, strength);
+            if rows {
+                point_rows(&mut out, e, k as u8, ebar, E::COLS, &point_form);
+            }
+            point_objective(&mut out, e, k as u8, ebar, E::COLS, &point_form, strength);
         }
         lumped_terms::<E>(&mut out, e, area, form.density, params);
     }
@@ -217,14 +246,13 @@ pub fn assemble_elements<E: VelocityElement>(
 }
 
 /// Rows `−[G Ē, H]` of one stress point, one group per cone block.
-fn assemble_point(
+fn point_rows(
     out: &mut PartAssembly,
     e: &Element,
     point: u8,
     ebar: &[f64],
     cols: usize,
     form: &pfem_kernels::DissipationForm,
-    strength: Option<f64>,
 ) {
     let nsym = 3;
     let mut row0 = 0;
@@ -254,6 +282,20 @@ fn assemble_point(
         }
         row0 += cone.dim();
     }
+}
+
+/// Objective terms of one stress point: `dᵀ Ē v + cᵀ u`, scaled by the
+/// point's strength for pressure-dependent materials.
+fn point_objective(
+    out: &mut PartAssembly,
+    e: &Element,
+    point: u8,
+    ebar: &[f64],
+    cols: usize,
+    form: &pfem_kernels::DissipationForm,
+    strength: Option<f64>,
+) {
+    let nsym = 3;
     // Objective on the strain rate itself: dᵀ Ē v (scaled by the point's
     // strength for pressure-dependent materials).
     if form.objective_e.iter().any(|&d| d != 0.0) {

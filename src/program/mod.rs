@@ -7,7 +7,7 @@
 //! objective terms are summed in (column, source) order. The program is
 //! therefore the same bytes whatever order or number of parts produced it.
 
-use crate::assembly::{ColKey, PartAssembly, RowKey};
+use crate::assembly::{ColKey, ColTerm, PartAssembly, RowKey};
 use clarabel::algebra::CscMatrix;
 use pfem_kernels::ConeKind;
 
@@ -121,21 +121,8 @@ impl ConicProgram {
         let n = cols.len();
         let a = CscMatrix::new_from_triplets(m, n, ri, ci, vi);
 
-        // Objective: sum in (column, source) order.
-        let mut terms: Vec<_> = parts.iter().flat_map(|p| p.cols.iter().copied()).collect();
-        // Stable: terms of one source keep their emission order, so sums are
-        // formed in the same order whatever the number of parts.
-        terms.sort_by_key(|x| (x.col, x.source));
-        let mut q = vec![0.0; n];
-        let mut pd = vec![0.0; n];
-        let mut j = 0;
-        for t in &terms {
-            while cols[j] != t.col {
-                j += 1;
-            }
-            q[j] += t.q;
-            pd[j] += t.p;
-        }
+        let terms: Vec<_> = parts.iter().flat_map(|p| p.cols.iter().copied()).collect();
+        let (q, pd) = sum_terms(&cols, terms);
         let (pi, pv): (Vec<usize>, Vec<f64>) = pd
             .iter()
             .enumerate()
@@ -152,6 +139,12 @@ impl ConicProgram {
             cols,
             groups,
         }
+    }
+
+    /// The linear objective of `terms` on the columns `cols` (sorted), summed
+    /// as [`ConicProgram::gather`] sums it.
+    pub fn objective(cols: &[ColKey], terms: Vec<ColTerm>) -> Vec<f64> {
+        sum_terms(cols, terms).0
     }
 
     /// Number of unknowns.
@@ -196,4 +189,23 @@ impl ConicProgram {
 /// Bit-for-bit equality of two vectors.
 fn same(a: &[f64], b: &[f64]) -> bool {
     a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+}
+
+/// `q` and the diagonal of `P` from objective terms: summed in (column,
+/// source) order, stably, so that terms of one source keep their emission
+/// order and the sums are formed in the same order whatever the number of
+/// parts.
+fn sum_terms(cols: &[ColKey], mut terms: Vec<ColTerm>) -> (Vec<f64>, Vec<f64>) {
+    terms.sort_by_key(|x| (x.col, x.source));
+    let mut q = vec![0.0; cols.len()];
+    let mut pd = vec![0.0; cols.len()];
+    let mut j = 0;
+    for t in &terms {
+        while cols[j] != t.col {
+            j += 1;
+        }
+        q[j] += t.q;
+        pd[j] += t.p;
+    }
+    (q, pd)
 }

@@ -4,7 +4,7 @@
 
 use super::remesh::Mesh;
 use super::Context;
-use crate::assembly::{assemble_elements, PartAssembly, StepParams};
+use crate::assembly::{assemble_elements, element_objective, ColTerm, PartAssembly, StepParams};
 use crate::config::{ElementKind, Mode};
 use crate::parallel;
 use crate::program::ConicProgram;
@@ -22,6 +22,9 @@ pub struct Assembled {
     pub contacts: Vec<Contact>,
     /// The gathered program.
     pub program: ConicProgram,
+    /// The objective terms that do not come from elements (contacts, free
+    /// bodies), in emission order: what [`with_objective`] keeps.
+    pub fixed_terms: Vec<ColTerm>,
 }
 
 /// Assembles the step's program for a step of length `dt` with the lagged
@@ -48,11 +51,13 @@ pub fn assemble(ctx: &Context, state: &State, mesh: &Mesh, dt: f64, pressure: &[
         .collect();
     let rigid = &state.rigid;
     let contacts = detect(&mesh.boundary, rigid, dt);
-    assemblies.push(assemble_contacts(&contacts, rigid, dt));
+    let mut others = vec![assemble_contacts(&contacts, rigid, dt)];
     if ctx.comm.is_root() {
         // Free bodies' own inertia and load terms: once, not once per rank.
-        assemblies.push(crate::rigid::assemble_free_bodies(rigid, dt));
+        others.push(crate::rigid::assemble_free_bodies(rigid, dt));
     }
+    let fixed: Vec<ColTerm> = others.iter().flat_map(|a| a.cols.iter().copied()).collect();
+    assemblies.extend(others);
     let flux = scene
         .mesh
         .boundary_flux
@@ -66,12 +71,14 @@ pub fn assemble(ctx: &Context, state: &State, mesh: &Mesh, dt: f64, pressure: &[
             .collect();
         assemblies.push(crate::assembly::assemble_boundary_flux(&edges));
     }
-    match parallel::gather(ctx.comm, (contacts, assemblies)) {
+    match parallel::gather(ctx.comm, (contacts, assemblies, fixed)) {
         Some(all) => {
-            let (mut contacts, mut assemblies) = (Vec::new(), Vec::new());
-            for (c, a) in all {
+            let (mut contacts, mut assemblies, mut fixed_terms) =
+                (Vec::new(), Vec::new(), Vec::new());
+            for (c, a, f) in all {
                 contacts.extend(c);
                 assemblies.extend(a);
+                fixed_terms.extend(f);
             }
             // The program is canonical whatever the order of the blocks;
             // contacts are put in canonical order here.
@@ -79,11 +86,60 @@ pub fn assemble(ctx: &Context, state: &State, mesh: &Mesh, dt: f64, pressure: &[
             Assembled {
                 contacts,
                 program: ConicProgram::gather(&assemblies),
+                fixed_terms,
             }
         }
         None => Assembled {
             contacts: Vec::new(),
             program: ConicProgram::gather(&[]),
+            fixed_terms: Vec::new(),
         },
     }
+}
+
+/// Whether the passes of a step's pressure iteration change only the
+/// program's objective, so that [`with_objective`] may replace a full
+/// assembly.
+pub fn objective_only(ctx: &Context) -> bool {
+    !ctx.forms.iter().any(|f| f.rows_depend_on_pressure())
+}
+
+/// `last` with its linear objective re-assembled for the lagged pressure
+/// `pressure`: the element terms again (in the order [`assemble`] emits
+/// them), the other terms kept, summed as [`ConicProgram::gather`] sums
+/// them. Where [`objective_only`] holds this is bit for bit the program
+/// a full [`assemble`] would give.
+pub fn with_objective(
+    ctx: &Context,
+    state: &State,
+    mesh: &Mesh,
+    dt: f64,
+    pressure: &[f64],
+    mut last: Assembled,
+) -> Assembled {
+    let scene = ctx.scene;
+    let params = StepParams {
+        dt,
+        gravity: scene.gravity,
+        inertia: scene.mode == Mode::Dynamic,
+    };
+    let forms = &ctx.forms;
+    let terms: Vec<Vec<ColTerm>> = mesh
+        .part_elements
+        .par_iter()
+        .map(|e| {
+            let pressure = |id: u64| pressure[id as usize];
+            let plastic = |id: u64| state.particles.plastic_strain[id as usize];
+            with_element!(
+                scene.mesh.element,
+                element_objective(e, forms, &params, &pressure, &plastic)
+            )
+        })
+        .collect();
+    if let Some(all) = parallel::gather(ctx.comm, terms) {
+        let mut terms: Vec<ColTerm> = all.into_iter().flatten().flatten().collect();
+        terms.extend_from_slice(&last.fixed_terms);
+        last.program.q = ConicProgram::objective(&last.program.cols, terms);
+    }
+    last
 }

@@ -128,16 +128,27 @@ pub fn solve_step(ctx: &Context, state: &State) -> Result<Solved, Error> {
     let mesh = timer.time(Phase::Mesh, || remesh(ctx, state, split));
     let accepted = retry::halving(ctx, state, &mesh, |dt| {
         let mut solver = solve::Reuse::default();
-        let (asm, fields, iteration) = pressure::iterate(ctx, state, |p| {
-            let asm = timer.time(Phase::Assemble, || assemble(ctx, state, &mesh, dt, p));
+        let mut last: Option<Assembled> = None;
+        let objective_only = assemble::objective_only(ctx);
+        let (_, fields, iteration) = pressure::iterate(ctx, state, |p| {
+            let asm = timer.time(Phase::Assemble, || match last.take() {
+                Some(prev) if objective_only => {
+                    assemble::with_objective(ctx, state, &mesh, dt, p, prev)
+                }
+                _ => assemble(ctx, state, &mesh, dt, p),
+            });
             let sol = timer.time(Phase::Solve, || {
                 solver.solve_on_root(ctx, &mesh, &asm.program)
-            })?;
-            let fields = timer.time(Phase::Solve, || {
-                recover::recover_on_root(ctx, state, &mesh, &asm, sol, dt, p)
             });
-            Ok((asm, fields))
+            let fields = sol.map(|sol| {
+                timer.time(Phase::Solve, || {
+                    recover::recover_on_root(ctx, state, &mesh, &asm, sol, dt, p)
+                })
+            });
+            last = Some(asm);
+            Ok(((), fields?))
         })?;
+        let asm = last.expect("a pass assembled its program");
         Ok(((asm, iteration), fields))
     })?;
     let ((assembled, pressure), fields) = (accepted.value, accepted.fields);

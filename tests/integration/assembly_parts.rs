@@ -62,3 +62,45 @@ fn solution_from_three_parts_is_byte_identical_to_one_part() {
     assert_eq!(bits(&a.z), bits(&b.z));
     assert_eq!(a.iterations, b.iterations);
 }
+
+/// A pass of the pressure iteration re-assembles only the objective
+/// (`step::assemble::with_objective`): for a cohesionless ψ = 0 column, on
+/// one and three parts, it is bit for bit the program a full assembly with
+/// the new pressure gives, and that program differs from the first pass's
+/// in `q` alone. A cohesive cut-off's rows do change with the pressure, so
+/// its passes are assembled in full.
+#[test]
+fn objective_only_passes_are_the_full_program_bit_for_bit() {
+    use pfem::step::assemble::{assemble, objective_only, with_objective};
+    use pfem::step::{partition, remesh};
+    let s = Scene::load(Path::new("tests/scenes/column_tiny_psi0.toml")).unwrap();
+    let mut state = State::new(&s);
+    // A lagged pressure that is not the initial one: hydrostatic-like.
+    let first: Vec<f64> = state
+        .particles
+        .pos
+        .iter()
+        .map(|p| -2650.0 * 9.81 * (0.1 - p[1]).max(0.0))
+        .collect();
+    state.particles.mean_stress.clone_from(&first);
+    let second: Vec<f64> = first.iter().map(|p| 0.7 * p - 30.0).collect();
+    for parts in [1, 3] {
+        let ctx = Context::new(&s, parts, &pfem::parallel::Serial);
+        assert!(objective_only(&ctx), "cohesionless ψ = 0: only q changes");
+        let mesh = remesh(&ctx, &state, partition(&ctx, &state));
+        let dt = s.time.dt;
+        let pass1 = assemble(&ctx, &state, &mesh, dt, &first);
+        let full = assemble(&ctx, &state, &mesh, dt, &second);
+        assert!(full.program.same_but_q(&pass1.program));
+        assert!(!full.program.same_bits(&pass1.program), "q changes");
+        let updated = with_objective(&ctx, &state, &mesh, dt, &second, pass1);
+        assert!(updated.program.same_bits(&full.program), "{parts} parts");
+    }
+    let mut cohesive = s.clone();
+    cohesive.materials[0].cohesion = 100.0;
+    let ctx = Context::new(&cohesive, 1, &pfem::parallel::Serial);
+    assert!(
+        !objective_only(&ctx),
+        "a cohesive cut-off's rows move with p"
+    );
+}
