@@ -8,8 +8,11 @@
 //! Each phase returns a finished, typed value and runs inside a timer scope
 //! ([`timing`]). The geometric phases depend on the state only and run once;
 //! assembly, solve and recovery run once per pass of the pressure iteration
-//! ([`pressure`]) and per attempt of the step-size control ([`retry`]). The
-//! data flow and the program's signs are described in `docs/design.md`.
+//! ([`pressure`]) and per attempt of the step-size control ([`retry`]). A
+//! pass after the first re-assembles only the objective where that is all
+//! the pressure changes ([`assemble::with_objective`]) and re-solves with
+//! the attempt's solver ([`solve::Reuse`]). The data flow and the program's
+//! signs are described in `docs/design.md`.
 
 pub mod assemble;
 pub mod pressure;
