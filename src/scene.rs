@@ -159,8 +159,9 @@ pub struct SolverSettings {
     /// Iterative refinement of each KKT solve; unset: on only for
     /// tolerances below [`REFINE_BELOW_TOLERANCE`] ([`Self::refines`]).
     pub refinement: Option<bool>,
-    /// Feasibility and gap tolerance (on the unit-free program).
-    pub tolerance: f64,
+    /// Feasibility and gap tolerance (on the unit-free program); unset: by
+    /// mode ([`Self::tolerance`]).
+    pub tolerance: Option<f64>,
     /// Maximum number of interior-point iterations.
     pub max_iter: u32,
 }
@@ -171,7 +172,7 @@ impl Default for SolverSettings {
             linear_solver: LinearSolver::Auto,
             threads: 1,
             refinement: None,
-            tolerance: 1e-8,
+            tolerance: None,
             max_iter: 200,
         }
     }
@@ -183,12 +184,32 @@ impl Default for SolverSettings {
 /// (BENCHMARKS.md "Solver settings").
 pub const REFINE_BELOW_TOLERANCE: f64 = 1e-8;
 
+/// Default tolerance of quasi-static steps: a step is a limit analysis,
+/// whose load moved by 5e-6 at 1e-6 against 1e-10 (BENCHMARKS.md "Solver
+/// settings") — three orders below the discretisation error — for 17
+/// instead of 23 iterations.
+pub const QUASI_STATIC_TOLERANCE: f64 = 1e-6;
+
+/// Default tolerance of dynamic steps: their contact forces, averaged over a
+/// column's collapse, moved by 1 % at 1e-6 and 1e-4 at 1e-8, and the energy
+/// identity closes to the tolerance.
+pub const DYNAMIC_TOLERANCE: f64 = 1e-8;
+
 impl SolverSettings {
+    /// The tolerance of a step in `mode`: `tolerance`, or
+    /// [`QUASI_STATIC_TOLERANCE`] / [`DYNAMIC_TOLERANCE`].
+    pub fn tolerance(&self, mode: Mode) -> f64 {
+        self.tolerance.unwrap_or(match mode {
+            Mode::QuasiStatic => QUASI_STATIC_TOLERANCE,
+            Mode::Dynamic => DYNAMIC_TOLERANCE,
+        })
+    }
+
     /// Whether each KKT solve is refined: `refinement`, or by default only
     /// for tolerances below [`REFINE_BELOW_TOLERANCE`].
-    pub fn refines(&self) -> bool {
+    pub fn refines(&self, mode: Mode) -> bool {
         self.refinement
-            .unwrap_or(self.tolerance < REFINE_BELOW_TOLERANCE)
+            .unwrap_or(self.tolerance(mode) < REFINE_BELOW_TOLERANCE)
     }
 }
 

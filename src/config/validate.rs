@@ -230,7 +230,7 @@ impl<'a> Checker<'a> {
             || format!("the jitter must be in [0, 0.01] (× spacing), got {j}"),
             "use a tiny jitter such as 1e-6 (the default)",
         );
-        let tol = s.solver.tolerance;
+        let tol = s.solver.tolerance(s.mode);
         self.require(
             positive(tol) && tol <= 1e-2,
             "solver.tolerance",

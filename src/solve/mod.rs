@@ -1,7 +1,7 @@
 //! Clarabel: settings, the call, and every `SolverStatus` mapped to an
 //! outcome or a typed error.
 
-use crate::config::{LinearSolver, SolverSettings};
+use crate::config::{LinearSolver, Mode, SolverSettings};
 use crate::program::ConicProgram;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
@@ -81,7 +81,7 @@ pub enum SolveError {
 
 /// KKT systems (unknowns plus rows) from this size on are factorised by
 /// faer under [`LinearSolver::Auto`]; smaller ones by QDLDL.
-pub const FAER_FROM_KKT_ROWS: usize = 50_000;
+pub const FAER_FROM_KKT_ROWS: usize = 80_000;
 
 /// The linear solver `settings` ask for on a program of `n` unknowns and
 /// `m` rows.
@@ -112,6 +112,7 @@ impl ProgramSolver {
     pub fn new(
         prog: &ConicProgram,
         settings: &SolverSettings,
+        mode: Mode,
         units: &Units,
     ) -> Result<ProgramSolver, SolveError> {
         let t0 = Instant::now();
@@ -119,7 +120,7 @@ impl ProgramSolver {
             LinearSolver::Faer => "faer",
             _ => "qdldl",
         };
-        let tol = settings.tolerance;
+        let tol = settings.tolerance(mode);
         let s = DefaultSettingsBuilder::default()
             .verbose(std::env::var_os("PFEM_SOLVER_VERBOSE").is_some())
             .max_iter(settings.max_iter)
@@ -129,7 +130,7 @@ impl ProgramSolver {
             .tol_ktratio(tol.sqrt().min(1e-4))
             .direct_solve_method(method.to_string())
             .max_threads(settings.threads)
-            .iterative_refinement_enable(settings.refines())
+            .iterative_refinement_enable(settings.refines(mode))
             // Data updates (`update_q`) need the problem as given.
             .presolve_enable(false)
             .build()
@@ -200,14 +201,16 @@ impl ProgramSolver {
     }
 }
 
-/// Solves a program with the given settings, made unit-free with `units`.
+/// Solves a program of a step in `mode` with the given settings, made
+/// unit-free with `units`.
 ///
 /// # Errors
 /// A [`SolveError`] for every status other than solved / almost solved.
 pub fn solve(
     prog: &ConicProgram,
     settings: &SolverSettings,
+    mode: Mode,
     units: &Units,
 ) -> Result<Solution, SolveError> {
-    ProgramSolver::new(prog, settings, units)?.solve()
+    ProgramSolver::new(prog, settings, mode, units)?.solve()
 }

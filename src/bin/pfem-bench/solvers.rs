@@ -125,10 +125,10 @@ pub fn run(args: &Args, out: &Path) -> Result<(), pfem::Error> {
         let prog = &prep.program;
         let reference = SolverSettings {
             linear_solver: LinearSolver::Qdldl,
-            tolerance: 1e-10,
+            tolerance: Some(1e-10),
             ..SolverSettings::default()
         };
-        let exact = pfem::solve::solve(prog, &reference, &ctx.units)
+        let exact = pfem::solve::solve(prog, &reference, s.mode, &ctx.units)
             .map_err(failed)?
             .objective;
         let kkt = prog.n() + prog.m();
@@ -137,13 +137,13 @@ pub fn run(args: &Args, out: &Path) -> Result<(), pfem::Error> {
                 linear_solver: set.linear_solver,
                 threads: set.threads,
                 refinement: Some(set.refinement),
-                tolerance: set.tolerance,
+                tolerance: Some(set.tolerance),
                 ..SolverSettings::default()
             };
             let mut times = Vec::new();
             let mut last = None;
             for _ in 0..args.repeat.max(1) {
-                let sol = pfem::solve::solve(prog, &settings, &ctx.units).map_err(failed)?;
+                let sol = pfem::solve::solve(prog, &settings, s.mode, &ctx.units).map_err(failed)?;
                 times.push(sol.seconds);
                 last = Some(sol);
                 eprint!(".");
