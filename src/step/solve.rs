@@ -82,7 +82,8 @@ impl Reuse {
                 sol
             }
             _ => {
-                let mut solver = ProgramSolver::new(program, &ctx.scene.solver, ctx.scene.mode, &ctx.units)?;
+                let mut solver =
+                    ProgramSolver::new(program, &ctx.scene.solver, ctx.scene.mode, &ctx.units)?;
                 let sol = solver.solve();
                 self.last = Some((solver, program.clone()));
                 sol

@@ -48,12 +48,14 @@ fn solution_from_three_parts_is_byte_identical_to_one_part() {
     let a = solve(
         &prepared(&s, &state, 1).1.program,
         &s.solver,
+        s.mode,
         &pfem::solve::Units::of(&s),
     )
     .unwrap();
     let b = solve(
         &prepared(&s, &state, 3).1.program,
         &s.solver,
+        s.mode,
         &pfem::solve::Units::of(&s),
     )
     .unwrap();

@@ -143,7 +143,8 @@ pub fn run(args: &Args, out: &Path) -> Result<(), pfem::Error> {
             let mut times = Vec::new();
             let mut last = None;
             for _ in 0..args.repeat.max(1) {
-                let sol = pfem::solve::solve(prog, &settings, s.mode, &ctx.units).map_err(failed)?;
+                let sol =
+                    pfem::solve::solve(prog, &settings, s.mode, &ctx.units).map_err(failed)?;
                 times.push(sol.seconds);
                 last = Some(sol);
                 eprint!(".");
