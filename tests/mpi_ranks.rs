@@ -175,7 +175,7 @@ fn pvtu_has_every_particle(d: &Path, step: usize) {
 fn hand_written_pieces_assemble_in_vtks_reader() {
     let d = dir("hand_written_pieces");
     std::fs::create_dir_all(&d).unwrap();
-    let pvtu = common::vtk_pieces::write_two_pieces(&d);
+    let pvtu = vtk_pieces::write_two_pieces(&d);
     read_vtk(
         &pvtu,
         &["--owned-points", "12", "--cells", "12", "--field", "id"],
