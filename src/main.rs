@@ -107,6 +107,11 @@ fn main() -> ExitCode {
     }
 }
 
+/// Most kd parts of a run: the kd split and the per-part bookkeeping are
+/// sized by the count, and results are the same for any count (checked up
+/// to this one), so more only costs memory.
+const MAX_PARTS: usize = 1_000_000;
+
 fn run(
     path: PathBuf,
     out: Option<PathBuf>,
@@ -117,6 +122,14 @@ fn run(
 ) -> Result<(), pfem::Error> {
     let scene = Scene::load(&path)?;
     let parts = parts.unwrap_or(comm.size());
+    if parts > MAX_PARTS {
+        return Err(pfem::Error::Scene(pfem::config::SceneError::new(
+            &path,
+            "--parts",
+            format!("{parts} parts is more than the {MAX_PARTS} a run may be split into"),
+            "pass --parts 1 … 1000000 (about one part per core is plenty), or leave it out",
+        )));
+    }
     if parts < comm.size() {
         return Err(pfem::Error::Scene(pfem::config::SceneError::new(
             &path,

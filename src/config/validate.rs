@@ -74,6 +74,7 @@ impl Scene {
         c.settings(self);
         c.materials(self);
         c.names(self);
+        c.array_lengths(self);
         if self.bodies.is_empty() {
             c.fail(
                 "bodies",
@@ -336,6 +337,13 @@ impl<'a> Checker<'a> {
 
     /// Names are unique: materials among themselves, bodies and rigid bodies together.
     fn names(&mut self, s: &Scene) {
+        self.safe_name(&s.name, "name".into());
+        for (i, b) in s.bodies.iter().enumerate() {
+            self.safe_name(&b.name, format!("bodies[{i}].name"));
+        }
+        for (i, r) in s.rigid_bodies.iter().enumerate() {
+            self.safe_name(&r.name, format!("rigid_bodies[{i}].name"));
+        }
         let mut seen: HashMap<&str, String> = HashMap::new();
         for (i, m) in s.materials.iter().enumerate() {
             self.unique(&mut seen, &m.name, format!("materials[{i}]"));
@@ -346,6 +354,50 @@ impl<'a> Checker<'a> {
         }
         for (i, r) in s.rigid_bodies.iter().enumerate() {
             self.unique(&mut seen, &r.name, format!("rigid_bodies[{i}]"));
+        }
+    }
+
+    /// A name that becomes part of a file name or a CSV header (the scene's
+    /// output directory `out/<name>`, a body's history columns): 1 to 64
+    /// of `A–Z a–z 0–9 _ - .`, not starting with `.` or `-`, so that it
+    /// can neither leave `out/` nor break a CSV row.
+    fn safe_name(&mut self, name: &str, key: String) {
+        let ok = (1..=64).contains(&name.len())
+            && name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.'))
+            && !name.starts_with(['.', '-']);
+        if !ok {
+            self.fail(
+                key,
+                format!("the name {name:?} cannot be used in file names and CSV headers"),
+                "use 1 to 64 letters, digits, '_', '-' or '.' (not first), e.g. \"footing_1\"",
+            );
+        }
+    }
+
+    /// Fixed-length arrays (coordinates, vectors, velocity-table rows) of
+    /// any other length in the file: serde reads the components it needs
+    /// and ignores the rest, so the parsed scene, written back, is compared
+    /// with the file array by array.
+    fn array_lengths(&mut self, s: &Scene) {
+        let (Ok(raw), Ok(parsed)) = (self.text.parse::<toml::Table>(), toml::Table::try_from(s))
+        else {
+            return;
+        };
+        let mut found = Vec::new();
+        compare_arrays(
+            "",
+            &toml::Value::Table(raw),
+            &toml::Value::Table(parsed),
+            &mut found,
+        );
+        for (key, wanted, got) in found {
+            self.fail(
+                key,
+                format!("wanted exactly {wanted} components, got {got}"),
+                format!("give {wanted} numbers"),
+            );
         }
     }
 
@@ -912,4 +964,38 @@ fn penetration(rigid: &Shape, soil: &Shape, h: f64) -> f64 {
         .into_iter()
         .map(|p| -rigid.project(p).distance);
     into_soil.chain(into_rigid).fold(0.0, f64::max)
+}
+
+/// Arrays of `raw` (the file) whose counterpart in `parsed` (the scene
+/// written back) has another length: `(key, wanted, got)`.
+fn compare_arrays(
+    path: &str,
+    raw: &toml::Value,
+    parsed: &toml::Value,
+    found: &mut Vec<(String, usize, usize)>,
+) {
+    match (raw, parsed) {
+        (toml::Value::Table(r), toml::Value::Table(p)) => {
+            for (k, v) in r {
+                if let Some(w) = p.get(k) {
+                    let sub = if path.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{path}.{k}")
+                    };
+                    compare_arrays(&sub, v, w, found);
+                }
+            }
+        }
+        (toml::Value::Array(r), toml::Value::Array(p)) => {
+            if r.len() != p.len() {
+                found.push((path.to_string(), p.len(), r.len()));
+                return;
+            }
+            for (i, (v, w)) in r.iter().zip(p).enumerate() {
+                compare_arrays(&format!("{path}[{i}]"), v, w, found);
+            }
+        }
+        _ => {}
+    }
 }

@@ -157,3 +157,28 @@ fn rigid_body_motion_errors_name_their_key() {
         assert!(first.contains(words), "{path}: {first:?} lacks {words:?}");
     }
 }
+
+/// `--parts` beyond the bound is refused before anything is created:
+/// usize::MAX used to panic and 2³² to abort on allocation.
+#[test]
+fn too_many_parts_are_refused_with_exit_2_and_nothing_written() {
+    let tmp = crate::common::fresh_dir("cli", "too_many_parts");
+    for parts in ["4294967296", &usize::MAX.to_string(), "1000001"] {
+        let out = pfem()
+            .args([
+                "run",
+                "tests/scenes/footing_small.toml",
+                "--quiet",
+                "--parts",
+                parts,
+                "--out",
+            ])
+            .arg(&tmp)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "--parts {parts}: {err}");
+        assert!(err.contains("--parts") && err.contains("fix:"), "{err}");
+        assert!(!tmp.exists(), "--parts {parts}: output directory created");
+    }
+}

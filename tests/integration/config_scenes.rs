@@ -75,6 +75,14 @@ const BAD: &[(&str, &str)] = &[
     ("bearing_capacity_unknown", "report.bearing_capacity"),
     ("bearing_capacity_fixed", "report.bearing_capacity"),
     ("friction_negative", "rigid_bodies[0].interface.friction"),
+    ("gravity_three_components", "gravity"),
+    ("rectangle_min_three", "bodies[0].shape.rectangle.min"),
+    (
+        "velocity_table_four_columns",
+        "rigid_bodies[0].velocity_table[0]",
+    ),
+    ("name_leaves_out", "name"),
+    ("rigid_name_comma", "rigid_bodies[0].name"),
 ];
 
 #[test]
