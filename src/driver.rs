@@ -31,13 +31,99 @@ pub struct RunOptions {
     pub resume: bool,
 }
 
+/// Version of the checkpoint format; a checkpoint of another is refused.
+pub const CHECKPOINT_FORMAT: u32 = 1;
+
 /// A checkpoint: everything a resumed run needs to continue bit for bit.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Checkpoint {
+    /// [`CHECKPOINT_FORMAT`] of the run that wrote it.
+    pub format: u32,
+    /// [`scene_digest`] of the scene it was written for.
+    pub scene: String,
     /// The state after `state.step` steps.
     pub state: State,
     /// The accumulated figures.
     pub acc: Accumulated,
+}
+
+/// SHA-256 of what a scene's results depend on: the scene as parsed, less
+/// its name, its step count and its output settings (a run may be resumed
+/// to go further, or to write differently).
+pub fn scene_digest(scene: &Scene) -> String {
+    use sha2::Digest;
+    let mut s = scene.clone();
+    s.name.clear();
+    s.time.steps = 0;
+    s.output = Default::default();
+    let bytes = serde_json::to_vec(&s).expect("a scene serialises");
+    sha2::Sha256::digest(&bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+/// Why `ck` cannot continue a run of `scene`, if it cannot: another
+/// format, another scene, or a state that does not fit the scene (array
+/// lengths, body indices, non-finite values, a step beyond the run).
+fn foreign(ck: &Checkpoint, scene: &Scene) -> Option<String> {
+    if ck.format != CHECKPOINT_FORMAT {
+        return Some(format!(
+            "it has format {}, this pfem reads format {CHECKPOINT_FORMAT}",
+            ck.format
+        ));
+    }
+    if ck.scene != scene_digest(scene) {
+        return Some("it was written for another scene (the scene's digest differs)".into());
+    }
+    let p = &ck.state.particles;
+    let n = p.id.len();
+    let lengths = [
+        p.pos.len(),
+        p.vel.len(),
+        p.body.len(),
+        p.spacing.len(),
+        p.mean_stress.len(),
+        p.plastic_strain.len(),
+    ];
+    if lengths.iter().any(|&l| l != n) {
+        return Some(format!(
+            "its particle arrays differ in length ({n} ids, {lengths:?})"
+        ));
+    }
+    if p.body.iter().any(|&b| b as usize >= scene.bodies.len()) {
+        return Some("a particle belongs to a body the scene does not have".into());
+    }
+    if ck.state.rigid.len() != scene.rigid_bodies.len() {
+        return Some(format!(
+            "it has {} rigid bodies, the scene {}",
+            ck.state.rigid.len(),
+            scene.rigid_bodies.len()
+        ));
+    }
+    let finite = p
+        .pos
+        .iter()
+        .chain(&p.vel)
+        .flatten()
+        .chain(&p.spacing)
+        .chain(&p.mean_stress)
+        .chain(&p.plastic_strain)
+        .chain(std::iter::once(&ck.state.time))
+        .all(|x| x.is_finite());
+    if !finite {
+        return Some("it holds a non-finite value".into());
+    }
+    if ck.state.mesh.iter().flatten().any(|&i| i as usize >= n) {
+        return Some("its mesh names a particle it does not have".into());
+    }
+    if ck.state.step > scene.time.steps {
+        return Some(format!(
+            "it is at step {}, beyond the scene's {} steps",
+            ck.state.step, scene.time.steps
+        ));
+    }
+    None
 }
 
 /// Where a run starts: a fresh state, or the checkpoint in `opts.out`.
@@ -49,6 +135,8 @@ fn start(scene: &Scene, opts: &RunOptions) -> Result<Checkpoint, Error> {
             source: e,
         })?;
         return Ok(Checkpoint {
+            format: CHECKPOINT_FORMAT,
+            scene: scene_digest(scene),
             state: State::new(scene),
             acc: Accumulated::default(),
         });
@@ -57,10 +145,20 @@ fn start(scene: &Scene, opts: &RunOptions) -> Result<Checkpoint, Error> {
         path: path.clone(),
         source: e,
     })?;
-    serde_json::from_str(&text).map_err(|e| Error::Io {
-        path,
-        source: std::io::Error::new(std::io::ErrorKind::InvalidData, e),
-    })
+    // Checked whole before any file of the run is touched.
+    let refused = |why: String| {
+        Error::Scene(crate::config::SceneError::new(
+            &path,
+            "--resume",
+            format!("the checkpoint cannot continue this run: {why}"),
+            "resume with the scene that wrote it, or start afresh without --resume into a new directory",
+        ))
+    };
+    let ck: Checkpoint = serde_json::from_str(&text).map_err(|e| refused(e.to_string()))?;
+    match foreign(&ck, scene) {
+        Some(why) => Err(refused(why)),
+        None => Ok(ck),
+    }
 }
 
 /// Runs a scene to its end, writing VTK series, history.csv, timings.csv,
@@ -81,7 +179,7 @@ pub fn run(
     comm: &dyn Comm,
 ) -> Result<Option<Summary>, Error> {
     let wall = Instant::now();
-    let Checkpoint { mut state, acc } = start(scene, opts)?;
+    let Checkpoint { mut state, acc, .. } = start(scene, opts)?;
     let ctx = Context::new(scene, opts.parts, comm);
     let column = scene
         .report

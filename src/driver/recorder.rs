@@ -19,6 +19,8 @@ pub(super) struct Recorder<'a> {
     ctx: &'a Context<'a>,
     out: PathBuf,
     parts: usize,
+    /// The scene's digest, written into every checkpoint.
+    digest: String,
     column: Option<&'a ColumnReport>,
     /// history.csv and timings.csv (rank 0).
     logs: Option<(History, TimingLog)>,
@@ -75,6 +77,7 @@ impl<'a> Recorder<'a> {
             ctx,
             out: opts.out.clone(),
             parts: opts.parts,
+            digest: super::scene_digest(ctx.scene),
             column,
             logs,
             series,
@@ -191,6 +194,8 @@ impl<'a> Recorder<'a> {
         let every = self.ctx.scene.output.checkpoint_every;
         if self.ctx.comm.is_root() && every > 0 && state.step.is_multiple_of(every) && !last_step {
             let ck = serde_json::to_value(Checkpoint {
+                format: super::CHECKPOINT_FORMAT,
+                scene: self.digest.clone(),
                 state: state.clone(),
                 acc: self.acc.clone(),
             })

@@ -295,3 +295,88 @@ fn resume_with_corrupt_checkpoint_fails_naming_checkpoint_json() {
     std::fs::write(dir.join("checkpoint.json"), "{\"state\": 1").unwrap();
     assert_resume_fails(&dir);
 }
+
+/// `--resume` with `scene` on `dir` is refused with exit 2 naming the
+/// checkpoint, and leaves every file of `dir` as it was.
+fn assert_refused_untouched(scene: &Path, dir: &Path, why: &str) {
+    let before: Vec<(PathBuf, Vec<u8>)> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.is_file())
+        .map(|p| (p.clone(), std::fs::read(&p).unwrap()))
+        .collect();
+    let o = pfem()
+        .arg("run")
+        .arg(scene)
+        .arg("--resume")
+        .arg(dir)
+        .arg("--quiet")
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "{why}: exit {:?}\n{err}",
+        o.status
+    );
+    assert!(
+        err.contains("checkpoint.json") && err.contains(why),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+    for (path, bytes) in before {
+        assert_eq!(
+            std::fs::read(&path).unwrap(),
+            bytes,
+            "{} changed",
+            path.display()
+        );
+    }
+}
+
+/// A checkpoint knows its scene: another scene's checkpoint (which used to
+/// panic after rewriting history.csv, or run a mix of two scenes), another
+/// format, and a parseable checkpoint whose state does not fit are refused
+/// before any file is touched; more steps of the same scene resume.
+#[test]
+fn a_checkpoint_of_another_scene_or_a_corrupted_one_is_refused_untouched() {
+    let dir = empty_dir("foreign_checkpoint");
+    let scene = scene_with_steps(CHECKPOINT_EVERY + 1, &dir);
+    run_to_end(&scene, &dir, &[]);
+    let ck_path = dir.join("checkpoint.json");
+    let good = std::fs::read_to_string(&ck_path).unwrap();
+
+    let other = dir.join("column_other.toml");
+    let text = std::fs::read_to_string(&scene).unwrap();
+    std::fs::write(
+        &other,
+        text.replace("friction_angle = 19.8", "friction_angle = 25.0"),
+    )
+    .unwrap();
+    assert_refused_untouched(&other, &dir, "another scene");
+
+    let mut ck: serde_json::Value = serde_json::from_str(&good).unwrap();
+    ck["format"] = 99.into();
+    std::fs::write(&ck_path, ck.to_string()).unwrap();
+    assert_refused_untouched(&scene, &dir, "format 99");
+
+    let mut ck: serde_json::Value = serde_json::from_str(&good).unwrap();
+    ck["state"]["particles"]["body"][0] = 7.into();
+    std::fs::write(&ck_path, ck.to_string()).unwrap();
+    assert_refused_untouched(&scene, &dir, "body the scene does not have");
+
+    let mut ck: serde_json::Value = serde_json::from_str(&good).unwrap();
+    ck["state"]["particles"]["pos"]
+        .as_array_mut()
+        .unwrap()
+        .pop();
+    std::fs::write(&ck_path, ck.to_string()).unwrap();
+    assert_refused_untouched(&scene, &dir, "differ in length");
+
+    // The same scene with more steps (and other output) continues.
+    std::fs::write(&ck_path, &good).unwrap();
+    let longer = scene_with_steps(CHECKPOINT_EVERY + 3, &dir);
+    resume(&longer, &dir);
+    assert_eq!(history_rows(&dir.join("history.csv")), CHECKPOINT_EVERY + 3);
+}
