@@ -161,6 +161,40 @@ fn start(scene: &Scene, opts: &RunOptions) -> Result<Checkpoint, Error> {
     }
 }
 
+/// The files a run writes, for [`remove_stale_outputs`].
+const OUTPUT_FILES: [&str; 7] = [
+    "history.csv",
+    "timings.csv",
+    "timings.json",
+    "summary.json",
+    "checkpoint.json",
+    "series.pvd",
+    "force_displacement.png",
+];
+
+/// Removes what an earlier run left in `out` — its step files, series,
+/// records and checkpoint, and nothing else — so that a fresh run into an
+/// old directory leaves no file of the old run behind for a reader or a
+/// later `--resume` to pick up.
+fn remove_stale_outputs(out: &Path) -> Result<(), Error> {
+    let io = |path: &Path| {
+        let path = path.to_path_buf();
+        move |source| Error::Io { path, source }
+    };
+    for entry in std::fs::read_dir(out).map_err(io(out))? {
+        let path = entry.map_err(io(out))?.path();
+        let Some(name) = path.file_name().and_then(|n| n.to_str()) else {
+            continue;
+        };
+        let step_file =
+            name.starts_with("particles_") && (name.ends_with(".vtu") || name.ends_with(".pvtu"));
+        if (step_file || OUTPUT_FILES.contains(&name)) && path.is_file() {
+            std::fs::remove_file(&path).map_err(io(&path))?;
+        }
+    }
+    Ok(())
+}
+
 /// Runs a scene to its end, writing VTK series, history.csv, timings.csv,
 /// summary.json and checkpoints; with `opts.resume`, continues from the
 /// latest checkpoint in `opts.out`.
@@ -180,6 +214,11 @@ pub fn run(
 ) -> Result<Option<Summary>, Error> {
     let wall = Instant::now();
     let Checkpoint { mut state, acc, .. } = start(scene, opts)?;
+    if !opts.resume && comm.is_root() {
+        remove_stale_outputs(&opts.out)?;
+    }
+    // No rank writes before rank 0 has cleared the directory.
+    comm.barrier();
     let ctx = Context::new(scene, opts.parts, comm);
     let column = scene
         .report

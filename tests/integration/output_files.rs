@@ -220,3 +220,42 @@ fn charts_have_the_right_format_and_size() {
     assert!(!dir.join("bad.png").exists());
     no_tmp_left(&dir);
 }
+
+/// A fresh run into a directory an earlier run wrote leaves none of that
+/// run's files behind (a later `--resume` used to pick up its checkpoint),
+/// and touches no other file.
+#[test]
+fn a_fresh_run_clears_an_earlier_runs_files_only() {
+    let dir = crate::common::fresh_dir("output_files", "stale");
+    std::fs::create_dir_all(&dir).unwrap();
+    for stale in [
+        "particles_09999.vtu",
+        "particles_09999_r3.vtu",
+        "particles_09999.pvtu",
+        "checkpoint.json",
+        "series.pvd",
+    ] {
+        std::fs::write(dir.join(stale), "old run").unwrap();
+    }
+    std::fs::write(dir.join("notes.txt"), "mine").unwrap();
+    let mut scene =
+        pfem::config::Scene::load(std::path::Path::new("tests/scenes/footing_small.toml")).unwrap();
+    scene.time.steps = 1;
+    scene.output.checkpoint_every = 0;
+    scene.output.vtk = false;
+    crate::common::run_in_process(&scene, &dir, 1);
+    for stale in [
+        "particles_09999.vtu",
+        "particles_09999_r3.vtu",
+        "particles_09999.pvtu",
+        "checkpoint.json",
+        "series.pvd",
+    ] {
+        assert!(!dir.join(stale).exists(), "{stale} left behind");
+    }
+    assert_eq!(
+        std::fs::read_to_string(dir.join("notes.txt")).unwrap(),
+        "mine"
+    );
+    assert!(dir.join("summary.json").exists());
+}
