@@ -771,6 +771,23 @@ impl<'a> Checker<'a> {
                 );
             }
         }
+        let cohesive = s
+            .materials
+            .iter()
+            .filter(|m| s.bodies.iter().any(|b| b.material == m.name))
+            .any(|m| m.cohesion > 0.0);
+        for (key, name) in [
+            ("report.bearing_capacity", &s.report.bearing_capacity),
+            ("report.penetration", &s.report.penetration),
+        ] {
+            if name.is_some() && !cohesive {
+                self.fail(
+                    key,
+                    "F/(c·B) needs a cohesive soil, and every body's material has c = 0",
+                    "give the soil a cohesion > 0, or remove this key from [report]",
+                );
+            }
+        }
         let Some(name) = &s.report.bearing_capacity else {
             return;
         };
@@ -801,9 +818,14 @@ impl<'a> Checker<'a> {
     }
 }
 
-/// Whether a rigid body can move: free, a table, or a nonzero velocity.
+/// Whether a rigid body can move: free, a table with a nonzero velocity in
+/// some row, or a nonzero velocity.
 fn moves(r: &RigidBody) -> bool {
-    r.motion == MotionKind::Free || r.velocity_table.is_some() || r.velocity != [0.0, 0.0]
+    let table_moves = r
+        .velocity_table
+        .as_ref()
+        .is_some_and(|t| t.iter().any(|row| row[1] != 0.0 || row[2] != 0.0));
+    r.motion == MotionKind::Free || table_moves || r.velocity != [0.0, 0.0]
 }
 
 /// What is wrong with a shape: `(key suffix, message, fix)`, or `None`.

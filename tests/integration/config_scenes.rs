@@ -83,6 +83,8 @@ const BAD: &[(&str, &str)] = &[
     ),
     ("name_leaves_out", "name"),
     ("rigid_name_comma", "rigid_bodies[0].name"),
+    ("bearing_capacity_cohesionless", "report.bearing_capacity"),
+    ("velocity_table_all_zero", "report.bearing_capacity"),
 ];
 
 #[test]
