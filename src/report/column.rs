@@ -31,14 +31,19 @@ pub struct ColumnSummary {
     /// H∞/H0.
     pub final_height_over_initial: f64,
     /// The first step's failure-plane angle.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
     pub failure_angle_deg: Option<f64>,
     /// The steepest slope the material stands at rest.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
     pub repose_friction_angle_deg: Option<f64>,
     /// The deposit's free-surface slope.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
     pub deposit_slope_deg: Option<f64>,
     /// The least (L∞ − L0)/L0 of any deposit at rest ([`static_deposit_bounds`]).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
     pub static_bound_normalised_runout: Option<f64>,
     /// The greatest H∞ of any deposit at rest.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
     pub static_bound_final_height: Option<f64>,
 }
 

@@ -18,12 +18,16 @@ pub struct PenetrationSummary {
     /// Unit direction of the motion.
     pub direction: [f64; 2],
     /// d/B at first contact.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
     pub first_contact_depth: Option<f64>,
     /// F/(c·B) at first contact.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
     pub first_contact_factor: Option<f64>,
     /// d/B at the end.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
     pub final_depth: Option<f64>,
     /// F/(c·B) at the end.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
     pub final_factor: Option<f64>,
     /// Mean F/(c·B) over the last fifth of the depth reached.
     pub deep_factor_mean: f64,

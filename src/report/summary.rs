@@ -104,6 +104,7 @@ pub struct Summary {
     /// Its objective.
     pub objective: f64,
     /// Mesh area of the first step.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
     pub area_initial: Option<f64>,
     /// Mesh area of the last step.
     pub area_final: f64,

@@ -38,7 +38,35 @@ pub fn run_in_process(scene: &Scene, out: &Path, parts: usize) -> Summary {
         &pfem::parallel::Serial,
     )
     .unwrap_or_else(|e| panic!("{}: {e}", scene.name))
+    .map(|summary| {
+        assert_summary_has_only_numbers(&out.join("summary.json"));
+        summary
+    })
     .expect("one process reports")
+}
+
+/// summary.json holds no `null` anywhere (serde_json writes NaN and
+/// infinities as `null`; a quantity that cannot be computed is left out or
+/// refused at validation, never written as null).
+pub fn assert_summary_has_only_numbers(path: &Path) {
+    fn walk(v: &serde_json::Value, at: &str, path: &Path) {
+        match v {
+            serde_json::Value::Null => panic!("{}: {at} is null", path.display()),
+            serde_json::Value::Array(a) => {
+                for (i, x) in a.iter().enumerate() {
+                    walk(x, &format!("{at}[{i}]"), path);
+                }
+            }
+            serde_json::Value::Object(o) => {
+                for (k, x) in o {
+                    walk(x, &format!("{at}.{k}"), path);
+                }
+            }
+            _ => {}
+        }
+    }
+    let text = std::fs::read_to_string(path).unwrap();
+    walk(&serde_json::from_str(&text).unwrap(), "", path);
 }
 
 /// `pfem run scene --parts parts --quiet --out out`, which must succeed.
@@ -57,11 +85,13 @@ pub fn run_binary(scene: &Path, out: &Path, parts: usize) {
         o.status,
         String::from_utf8_lossy(&o.stderr)
     );
+    assert_summary_has_only_numbers(&out.join("summary.json"));
 }
 
 /// The summary.json of a finished run in `dir`.
 pub fn read_summary(dir: &Path) -> Summary {
     let path = dir.join("summary.json");
+    assert_summary_has_only_numbers(&path);
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
