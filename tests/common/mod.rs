@@ -38,10 +38,7 @@ pub fn run_in_process(scene: &Scene, out: &Path, parts: usize) -> Summary {
         &pfem::parallel::Serial,
     )
     .unwrap_or_else(|e| panic!("{}: {e}", scene.name))
-    .map(|summary| {
-        assert_summary_has_only_numbers(&out.join("summary.json"));
-        summary
-    })
+    .inspect(|_| assert_summary_has_only_numbers(&out.join("summary.json")))
     .expect("one process reports")
 }
 
