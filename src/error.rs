@@ -31,6 +31,23 @@ pub enum Error {
         /// Cause.
         source: std::io::Error,
     },
+    /// A dynamic step still moves a particle too far at the smallest Δt
+    /// the step-size control may try.
+    #[error("step {step} (t = {time}): a particle moves {crossing:.3} of its spacing at Δt = {dt:e}, more than time.max_crossing = {max_crossing} after {retries} halvings of Δt; the step is not accepted — lower time.dt or raise time.max_retries")]
+    Crossing {
+        /// Step number (1-based).
+        step: usize,
+        /// Time at the start of the step.
+        time: f64,
+        /// Largest move, in units of the particle's spacing.
+        crossing: f64,
+        /// The last Δt tried.
+        dt: f64,
+        /// `time.max_crossing`.
+        max_crossing: f64,
+        /// Halvings done (`time.max_retries`).
+        retries: u32,
+    },
     /// The mesh of a step is unusable.
     #[error("step {step}: {message}")]
     Mesh {

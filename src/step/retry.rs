@@ -1,7 +1,8 @@
 //! Step-size control: after a solver failure, or (dynamic mode) a particle
 //! moving more than `time.max_crossing` of its spacing, the step is retried
-//! with Δt/2, up to `time.max_retries` times. Every rank takes the same
-//! decisions from the same broadcast fields.
+//! with Δt/2, up to `time.max_retries` times; a step that still moves a
+//! particle too far is not accepted, and the run stops naming it. Every
+//! rank takes the same decisions from the same broadcast fields.
 
 use super::recover::StepResult;
 use super::remesh::Mesh;
@@ -57,14 +58,25 @@ pub fn halving<T>(
             }
             Err(Unsolved::Failed(_)) => {}
             Ok((value, fields)) => {
-                if scene.mode == Mode::QuasiStatic
-                    || max_crossing(state, mesh, &fields, dt) <= scene.time.max_crossing
-                    || !can_retry
-                {
+                let crossing = match scene.mode {
+                    Mode::QuasiStatic => 0.0,
+                    Mode::Dynamic => max_crossing(state, mesh, &fields, dt),
+                };
+                if crossing <= scene.time.max_crossing {
                     return Ok(Accepted {
                         value,
                         fields,
                         dt,
+                        retries,
+                    });
+                }
+                if !can_retry {
+                    return Err(Error::Crossing {
+                        step: state.step + 1,
+                        time: state.time,
+                        crossing,
+                        dt,
+                        max_crossing: scene.time.max_crossing,
                         retries,
                     });
                 }

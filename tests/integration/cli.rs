@@ -182,3 +182,38 @@ fn too_many_parts_are_refused_with_exit_2_and_nothing_written() {
         assert!(!tmp.exists(), "--parts {parts}: output directory created");
     }
 }
+
+/// A dynamic step that still moves a particle farther than
+/// `time.max_crossing` after its last Δt halving is not accepted: the run
+/// stops naming the step (it used to carry on, particles jumping tens of
+/// spacings and the column losing half its area, exit 0).
+#[test]
+fn a_step_still_crossing_too_far_after_its_retries_stops_the_run() {
+    let tmp = crate::common::fresh_dir("cli", "too_far");
+    std::fs::create_dir_all(&tmp).unwrap();
+    let text = std::fs::read_to_string("tests/scenes/column_tiny.toml").unwrap();
+    let scene = tmp.join("column_large_dt.toml");
+    std::fs::write(
+        &scene,
+        text.replace("dt = 0.004", "dt = 0.2\nmax_retries = 1")
+            .replace("steps = 40", "steps = 3"),
+    )
+    .unwrap();
+    let out = pfem()
+        .arg("run")
+        .arg(&scene)
+        .args(["--quiet", "--out"])
+        .arg(tmp.join("out"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("step 1") && err.contains("max_crossing"),
+        "{err}"
+    );
+    assert!(
+        !tmp.join("out/summary.json").exists(),
+        "a summary for a refused step"
+    );
+}
