@@ -27,15 +27,21 @@ pub struct Assembled {
     pub fixed_terms: Vec<ColTerm>,
 }
 
+/// What the element assembly needs of the step: Δt, gravity, and whether
+/// inertia enters (dynamic mode).
+fn step_params(ctx: &Context, dt: f64) -> StepParams {
+    StepParams {
+        dt,
+        gravity: ctx.scene.gravity,
+        inertia: ctx.scene.mode == Mode::Dynamic,
+    }
+}
+
 /// Assembles the step's program for a step of length `dt` with the lagged
 /// mean stress `pressure` (read by pressure-dependent materials).
 pub fn assemble(ctx: &Context, state: &State, mesh: &Mesh, dt: f64, pressure: &[f64]) -> Assembled {
     let scene = ctx.scene;
-    let params = StepParams {
-        dt,
-        gravity: scene.gravity,
-        inertia: scene.mode == Mode::Dynamic,
-    };
+    let params = step_params(ctx, dt);
     let forms = &ctx.forms;
     let mut assemblies: Vec<PartAssembly> = mesh
         .part_elements
@@ -118,11 +124,7 @@ pub fn with_objective(
     mut last: Assembled,
 ) -> Assembled {
     let scene = ctx.scene;
-    let params = StepParams {
-        dt,
-        gravity: scene.gravity,
-        inertia: scene.mode == Mode::Dynamic,
-    };
+    let params = step_params(ctx, dt);
     let forms = &ctx.forms;
     let terms: Vec<Vec<ColTerm>> = mesh
         .part_elements

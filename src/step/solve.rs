@@ -30,8 +30,6 @@ enum Status {
 #[derive(Default)]
 pub struct Reuse {
     last: Option<(ProgramSolver, ConicProgram)>,
-    /// Passes that were solved by an updated solver.
-    pub updated: u32,
 }
 
 impl Reuse {
@@ -76,7 +74,6 @@ impl Reuse {
         match self.last.take() {
             Some((mut solver, last)) if program.same_but_q(&last) => {
                 solver.update_q(&program.q)?;
-                self.updated += 1;
                 let sol = solver.solve();
                 self.last = Some((solver, last));
                 sol
