@@ -226,15 +226,16 @@ fn charts_have_the_right_format_and_size() {
 /// and touches no other file.
 #[test]
 fn a_fresh_run_clears_an_earlier_runs_files_only() {
-    let dir = crate::common::fresh_dir("output_files", "stale");
-    std::fs::create_dir_all(&dir).unwrap();
-    for stale in [
+    const STALE: [&str; 5] = [
         "particles_09999.vtu",
         "particles_09999_r3.vtu",
         "particles_09999.pvtu",
         "checkpoint.json",
         "series.pvd",
-    ] {
+    ];
+    let dir = crate::common::fresh_dir("output_files", "stale");
+    std::fs::create_dir_all(&dir).unwrap();
+    for stale in STALE {
         std::fs::write(dir.join(stale), "old run").unwrap();
     }
     std::fs::write(dir.join("notes.txt"), "mine").unwrap();
@@ -244,13 +245,7 @@ fn a_fresh_run_clears_an_earlier_runs_files_only() {
     scene.output.checkpoint_every = 0;
     scene.output.vtk = false;
     crate::common::run_in_process(&scene, &dir, 1);
-    for stale in [
-        "particles_09999.vtu",
-        "particles_09999_r3.vtu",
-        "particles_09999.pvtu",
-        "checkpoint.json",
-        "series.pvd",
-    ] {
+    for stale in STALE {
         assert!(!dir.join(stale).exists(), "{stale} left behind");
     }
     assert_eq!(

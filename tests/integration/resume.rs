@@ -59,15 +59,20 @@ fn run_to_end(scene: &Path, out: &Path, extra: &[&str]) {
     );
 }
 
-fn resume(scene: &Path, dir: &Path) {
-    let o = pfem()
+/// `pfem run scene --resume dir --quiet`, whatever its outcome.
+fn try_resume(scene: &Path, dir: &Path) -> std::process::Output {
+    pfem()
         .arg("run")
         .arg(scene)
         .arg("--resume")
         .arg(dir)
         .arg("--quiet")
         .output()
-        .unwrap();
+        .unwrap()
+}
+
+fn resume(scene: &Path, dir: &Path) {
+    let o = try_resume(scene, dir);
     assert_eq!(
         o.status.code(),
         Some(0),
@@ -305,14 +310,7 @@ fn assert_refused_untouched(scene: &Path, dir: &Path, why: &str) {
         .filter(|p| p.is_file())
         .map(|p| (p.clone(), std::fs::read(&p).unwrap()))
         .collect();
-    let o = pfem()
-        .arg("run")
-        .arg(scene)
-        .arg("--resume")
-        .arg(dir)
-        .arg("--quiet")
-        .output()
-        .unwrap();
+    let o = try_resume(scene, dir);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(
         o.status.code(),
