@@ -56,6 +56,7 @@ pub fn scene_digest(scene: &Scene) -> String {
     s.name.clear();
     s.time.steps = 0;
     s.output = Default::default();
+    s.limits = Default::default();
     let bytes = serde_json::to_vec(&s).expect("a scene serialises");
     sha2::Sha256::digest(&bytes)
         .iter()

@@ -42,12 +42,55 @@ enum Command {
         /// Continue the run in DIR from its latest checkpoint (DIR is also the output directory).
         #[arg(long, value_name = "DIR", conflicts_with = "out")]
         resume: Option<PathBuf>,
+        #[command(flatten)]
+        limits: LimitFlags,
     },
     /// Validate a scene and print what would be modelled; writes nothing.
     Check {
         /// Scene file (TOML).
         scene: PathBuf,
+        #[command(flatten)]
+        limits: LimitFlags,
     },
+}
+
+/// What the run may use of the machine, replacing the scene's `[limits]`.
+#[derive(clap::Args)]
+struct LimitFlags {
+    /// Memory the run may plan to use, GiB (default: the scene's
+    /// limits.memory_gib, else 80 % of the machine's).
+    #[arg(long, value_name = "GIB")]
+    memory_gib: Option<f64>,
+    /// Disk space the output may fill, GiB (default: the scene's
+    /// limits.disk_gib, else 90 % of the free space where it goes).
+    #[arg(long, value_name = "GIB")]
+    disk_gib: Option<f64>,
+}
+
+impl LimitFlags {
+    /// The flags as scene limits; a value that is not > 0 and finite is
+    /// refused naming the flag.
+    fn limits(&self, path: &std::path::Path) -> Result<pfem::config::Limits, pfem::Error> {
+        for (flag, v) in [
+            ("--memory-gib", self.memory_gib),
+            ("--disk-gib", self.disk_gib),
+        ] {
+            if let Some(g) = v {
+                if !(g.is_finite() && g > 0.0) {
+                    return Err(pfem::Error::Scene(pfem::config::SceneError::new(
+                        path,
+                        flag,
+                        format!("{flag} must be > 0 and finite, got {g}"),
+                        format!("pass the GiB the run may use, e.g. {flag} 8, or leave it out"),
+                    )));
+                }
+            }
+        }
+        Ok(pfem::config::Limits {
+            memory_gib: self.memory_gib,
+            disk_gib: self.disk_gib,
+        })
+    }
 }
 
 /// The ranks of this job: MPI's world when built with the `mpi` feature and
@@ -72,8 +115,9 @@ fn main() -> ExitCode {
             parts,
             quiet,
             resume,
-        } => run(scene, out, parts, quiet, resume, comm),
-        Command::Check { scene } => check(scene, comm),
+            limits,
+        } => run(scene, out, parts, quiet, resume, &limits, comm),
+        Command::Check { scene, limits } => check(scene, &limits, comm),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -118,9 +162,11 @@ fn run(
     parts: Option<usize>,
     quiet: bool,
     resume: Option<PathBuf>,
+    flags: &LimitFlags,
     comm: &dyn Comm,
 ) -> Result<(), pfem::Error> {
-    let scene = Scene::load(&path)?;
+    let flags = flags.limits(&path)?;
+    let scene = Scene::load_within(&path, &flags, resume.as_deref().or(out.as_deref()))?;
     let parts = parts.unwrap_or(comm.size());
     if parts > MAX_PARTS {
         return Err(pfem::Error::Scene(pfem::config::SceneError::new(
@@ -162,8 +208,8 @@ fn run(
     Ok(())
 }
 
-fn check(path: PathBuf, comm: &dyn Comm) -> Result<(), pfem::Error> {
-    let scene = Scene::load(&path)?;
+fn check(path: PathBuf, flags: &LimitFlags, comm: &dyn Comm) -> Result<(), pfem::Error> {
+    let scene = Scene::load_within(&path, &flags.limits(&path)?, None)?;
     if !comm.is_root() {
         return Ok(());
     }

@@ -34,6 +34,30 @@ pub struct Scene {
     /// Headline numbers to compute for summary.json.
     #[serde(default)]
     pub report: Report,
+    /// What the run may use of the machine (default: measured on it).
+    #[serde(default, skip_serializing_if = "Limits::is_unset")]
+    pub limits: Limits,
+}
+
+/// Memory and disk a run may plan to use; a scene needing more is refused
+/// at validation (`config::Budget`). Unset: measured on the machine.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq, Default)]
+#[serde(deny_unknown_fields)]
+pub struct Limits {
+    /// Memory in GiB (default: 80 % of the machine's, or of its cgroup limit).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub memory_gib: Option<f64>,
+    /// Disk space for the output in GiB (default: 90 % of the free space
+    /// where the output goes).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub disk_gib: Option<f64>,
+}
+
+impl Limits {
+    /// Neither limit set.
+    pub fn is_unset(&self) -> bool {
+        self.memory_gib.is_none() && self.disk_gib.is_none()
+    }
 }
 
 /// Analysis mode.

@@ -238,12 +238,44 @@ pub(crate) fn from_toml_error(e: &toml::de::Error, text: &str, file: &Path) -> S
     if let Some(name) = quoted(&message).filter(|_| message.starts_with("missing field")) {
         key = join(&key, &name);
     }
-    let fix = fix_for(&message, syntax);
+    let (message, fix) = match (message.starts_with("wanted exactly 1 element"), &span) {
+        (true, Some(s)) => one_key_table(&key, &text[s.clone()]),
+        _ => {
+            let fix = fix_for(&message, syntax);
+            (message, fix)
+        }
+    };
     let err = SceneError::new(file, key, message, fix);
     match span {
         Some(s) => err.at(text, s),
         None => err,
     }
+}
+
+/// Message and fix for a table that must have exactly one key (an enum:
+/// `shape = { rectangle = … }`, `interface = { friction = … }`) but has
+/// several; `value` is the table's text in the file.
+fn one_key_table(key: &str, value: &str) -> (String, String) {
+    let keys: Vec<String> = toml::from_str::<toml::Table>(&format!("x = {value}"))
+        .ok()
+        .and_then(|t| t.get("x").and_then(|v| v.as_table()).cloned())
+        .map(|t| t.keys().map(|k| format!("`{k}`")).collect())
+        .unwrap_or_default();
+    let last = key.rsplit('.').next().unwrap_or(key);
+    let variants = match last {
+        "shape" => "one of `rectangle = { min, max }`, `polygon = { points }`, `circle = { center, radius }`",
+        "interface" => "\"smooth\", \"rough\", `{ friction = μ }` or `{ adhesion = a }`",
+        _ => "one key naming its kind",
+    };
+    let got = if keys.is_empty() {
+        "several".to_string()
+    } else {
+        keys.join(", ")
+    };
+    (
+        format!("`{last}` takes exactly one key, its kind, but has {got}"),
+        format!("keep only the kind's key: {variants}"),
+    )
 }
 
 /// `prefix.name`, or `name` when the prefix is empty.

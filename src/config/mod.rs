@@ -4,8 +4,11 @@
 //! keys; strings become enums here and nowhere deeper. [`Scene::load`] parses
 //! and validates; errors carry the file, the key, the offending line and a fix.
 
+mod budget;
 mod error;
 mod validate;
+
+pub use budget::{Budget, Source};
 
 pub use crate::scene::*;
 pub use error::*;

@@ -5,17 +5,30 @@
 //! is on, and a fix. [`Scene::check`] lists every semantic problem;
 //! [`Scene::validate`] returns the first one in file order.
 
+use super::budget::{gib, Budget, Source, MIN_SCAN, SCAN_PER_PARTICLE};
 use super::error::{from_toml_error, KeyIndex};
 use super::{
-    Body, Interface, Material, Mode, Model, MotionKind, RigidBody, Scene, SceneError, Shape,
+    Body, Interface, Limits, Material, Mode, Model, MotionKind, RigidBody, Scene, SceneError, Shape,
 };
 use crate::geometry::segments_intersect;
-use crate::particles::{has_interior_particles, is_fillable};
+use crate::particles::{has_interior_particles, is_fillable, min_spacing, scan_estimate};
 use std::collections::HashMap;
 use std::path::Path;
 
-/// Largest number of particles a scene may ask for (estimated from areas and spacings).
-pub const MAX_PARTICLES: f64 = 1e8;
+/// Most vertices of a polygon (checking that it is simple is quadratic).
+pub const MAX_POLYGON_POINTS: usize = 4096;
+
+/// Most interior-point iterations a step may take.
+pub const MAX_ITER: u32 = 10_000;
+
+/// A rigid body may be at most this many times larger than the largest
+/// deformable body (its size is the bounding-box diagonal).
+pub const RIGID_SIZE_RATIO: f64 = 1e4;
+
+/// A spacing must be at least this fraction of the body's largest
+/// coordinate, or neighbouring particles' coordinates cannot be told apart
+/// to the precision the mesh needs.
+pub const SPACING_RESOLUTION: f64 = 1e-9;
 
 /// How far (× body spacing) a rigid body may sink into a deformable body.
 const OVERLAP_TOL: f64 = 1e-6;
@@ -26,6 +39,20 @@ impl Scene {
     /// # Errors
     /// A [`SceneError`] naming the file, the key, its line and the fix.
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
+        Self::load_within(path, &Limits::default(), None)
+    }
+
+    /// Reads, parses and validates a scene file against the budget of a run
+    /// writing to `out` (default `out/<name>`), with `flags` replacing the
+    /// scene's `[limits]`.
+    ///
+    /// # Errors
+    /// A [`SceneError`] naming the file, the key, its line and the fix.
+    pub fn load_within(
+        path: &Path,
+        flags: &Limits,
+        out: Option<&Path>,
+    ) -> Result<Scene, SceneError> {
         let text = std::fs::read_to_string(path).map_err(|e| {
             SceneError::new(
                 path,
@@ -34,7 +61,13 @@ impl Scene {
                 "check the path",
             )
         })?;
-        Self::from_toml(&text, path)
+        let scene = Self::parse(&text, path)?;
+        let default_out = Path::new("out").join(&scene.name);
+        let budget = Budget::resolve(&scene.limits, flags, out.unwrap_or(&default_out));
+        match scene.check_within(path, &text, &budget).into_iter().next() {
+            Some(e) => Err(e),
+            None => Ok(scene),
+        }
     }
 
     /// Parses and validates scene text; `path` is used in messages only.
@@ -68,13 +101,22 @@ impl Scene {
         }
     }
 
-    /// Every semantic problem of the scene, sorted by line.
+    /// Every semantic problem of the scene, sorted by line, against the
+    /// budget of the machine (or the scene's `[limits]`).
     pub fn check(&self, path: &Path, text: &str) -> Vec<SceneError> {
-        let mut c = Checker::new(path, text);
+        let out = Path::new("out").join(&self.name);
+        let budget = Budget::resolve(&self.limits, &Limits::default(), &out);
+        self.check_within(path, text, &budget)
+    }
+
+    /// Every semantic problem of the scene, sorted by line, against `budget`.
+    pub fn check_within(&self, path: &Path, text: &str, budget: &Budget) -> Vec<SceneError> {
+        let mut c = Checker::new(path, text, budget.clone());
         c.settings(self);
         c.materials(self);
         c.names(self);
         c.array_lengths(self);
+        c.magnitudes();
         if self.bodies.is_empty() {
             c.fail(
                 "bodies",
@@ -85,10 +127,16 @@ impl Scene {
         for (i, b) in self.bodies.iter().enumerate() {
             c.body(self, i, b);
         }
+        c.work(self);
+        c.bodies_apart(self);
         for (i, r) in self.rigid_bodies.iter().enumerate() {
             c.rigid_body(self, i, r);
         }
         c.report(self);
+        if c.errors.is_empty() {
+            // A property of the whole, otherwise valid, scene.
+            c.support(self);
+        }
         let mut errors = c.errors;
         errors.sort_by_key(|e| e.line.unwrap_or(usize::MAX));
         errors
@@ -101,6 +149,11 @@ struct Checker<'a> {
     text: &'a str,
     index: KeyIndex,
     errors: Vec<SceneError>,
+    budget: Budget,
+    /// Estimated particles of the bodies checked so far, and the key of the
+    /// body estimated to have the most.
+    particles: f64,
+    largest: Option<(f64, String)>,
 }
 
 /// A number for a message: 4 significant digits.
@@ -130,12 +183,15 @@ fn non_negative(x: f64) -> bool {
 }
 
 impl<'a> Checker<'a> {
-    fn new(file: &'a Path, text: &'a str) -> Self {
+    fn new(file: &'a Path, text: &'a str, budget: Budget) -> Self {
         Self {
             file,
             text,
             index: KeyIndex::new(text),
             errors: Vec::new(),
+            budget,
+            particles: 0.0,
+            largest: None,
         }
     }
 
@@ -169,7 +225,7 @@ impl<'a> Checker<'a> {
         self.require(
             positive(dt),
             "time.dt",
-            || format!("the time step Δt must be > 0, got {dt}"),
+            || format!("the time step Δt must be > 0, got {dt:?}"),
             "use a time step dt > 0, e.g. dt = 0.01",
         );
         self.require(
@@ -184,7 +240,7 @@ impl<'a> Checker<'a> {
                 "time.stop_at_rest",
                 || {
                     format!(
-                        "stop_at_rest is a fraction of the peak kinetic energy in (0, 1), got {r}"
+                        "stop_at_rest is a fraction of the peak kinetic energy in (0, 1), got {r:?}"
                     )
                 },
                 "use e.g. stop_at_rest = 1e-6 (a rigid-plastic deposit at rest has no kinetic energy), or remove the key to run all steps",
@@ -200,7 +256,7 @@ impl<'a> Checker<'a> {
         self.require(
             positive(mc) && mc <= 2.0,
             "time.max_crossing",
-            || format!("max_crossing must be in (0, 2] (× spacing), got {mc}"),
+            || format!("max_crossing must be in (0, 2] (× spacing), got {mc:?}"),
             "use max_crossing = 0.5 (the default)",
         );
         self.require(
@@ -213,14 +269,14 @@ impl<'a> Checker<'a> {
         self.require(
             a.is_finite() && a > 1.0 && a < 3.0,
             "mesh.alpha",
-            || format!("the alpha-shape parameter α must be in (1, 3), got {a}"),
+            || format!("the alpha-shape parameter α must be in (1, 3), got {a:?}"),
             "use alpha between 1.2 and 1.4 (1.3 is the default)",
         );
         if let Some(k) = s.mesh.alpha_keep {
             self.require(
                 k.is_finite() && k >= a && k < 3.0,
                 "mesh.alpha_keep",
-                || format!("alpha_keep must be in [alpha, 3) = [{a}, 3), got {k}"),
+                || format!("alpha_keep must be in [alpha, 3) = [{a:?}, 3), got {k:?}"),
                 "use alpha_keep between alpha and 2·alpha, or leave it out (no mesh memory)",
             );
         }
@@ -228,14 +284,14 @@ impl<'a> Checker<'a> {
         self.require(
             non_negative(j) && j <= 1e-2,
             "mesh.jitter",
-            || format!("the jitter must be in [0, 0.01] (× spacing), got {j}"),
+            || format!("the jitter must be in [0, 0.01] (× spacing), got {j:?}"),
             "use a tiny jitter such as 1e-6 (the default)",
         );
         let tol = s.solver.tolerance(s.mode);
         self.require(
             positive(tol) && tol <= 1e-2,
             "solver.tolerance",
-            || format!("the solver tolerance must be in (0, 1e-2], got {tol}"),
+            || format!("the solver tolerance must be in (0, 1e-2], got {tol:?}"),
             "use a tolerance such as 1e-8 (the default)",
         );
         let threads = s.solver.threads;
@@ -245,12 +301,30 @@ impl<'a> Checker<'a> {
             || format!("the solver's thread count must be in 1 … 1024, got {threads}"),
             "use threads = 1 (the default), or the number of cores rank 0 may use",
         );
+        let it = s.solver.max_iter;
         self.require(
-            s.solver.max_iter >= 1,
+            (1..=MAX_ITER).contains(&it),
             "solver.max_iter",
-            || "the iteration limit must be ≥ 1, got 0".into(),
-            "use max_iter ≥ 1, e.g. 200 (the default)",
+            || format!("the iteration limit must be in 1 … {MAX_ITER}, got {it}"),
+            "use max_iter = 200 (the default; a step takes 15–40 iterations)",
         );
+        for (key, v) in [
+            ("limits.memory_gib", s.limits.memory_gib),
+            ("limits.disk_gib", s.limits.disk_gib),
+        ] {
+            if let Some(g) = v {
+                if !positive(g) {
+                    // Checked against no budget rather than a wrong one.
+                    self.budget = Budget::unlimited();
+                }
+                self.require(
+                    positive(g),
+                    key,
+                    || format!("a limit must be > 0 and finite (GiB), got {g:?}"),
+                    "give the GiB the run may use, e.g. 8.0, or remove the key to use the machine's",
+                );
+            }
+        }
         self.require(
             s.output.every >= 1,
             "output.every",
@@ -271,20 +345,20 @@ impl<'a> Checker<'a> {
         self.require(
             non_negative(c),
             &format!("{at}.cohesion"),
-            || format!("cohesion must be ≥ 0, got {c}"),
+            || format!("cohesion must be ≥ 0, got {c:?}"),
             "use a cohesion ≥ 0 (in Pa)",
         );
         let phi_ok = non_negative(phi) && phi < 90.0;
         self.require(
             phi_ok,
             &format!("{at}.friction_angle"),
-            || format!("the friction angle φ must satisfy 0 ≤ φ < 90 degrees, got {phi}"),
+            || format!("the friction angle φ must satisfy 0 ≤ φ < 90 degrees, got {phi:?}"),
             "use a friction angle in degrees, 0 ≤ φ < 90",
         );
         if phi_ok && m.model == Model::Tresca && phi != 0.0 {
             self.fail(
                 format!("{at}.friction_angle"),
-                format!("the Tresca model has no friction, but friction_angle = {phi}"),
+                format!("the Tresca model has no friction, but friction_angle = {phi:?}"),
                 "remove friction_angle, or use model = \"mohr-coulomb\"",
             );
         }
@@ -293,7 +367,7 @@ impl<'a> Checker<'a> {
             self.require(
                 ok,
                 &format!("{at}.dilation_angle"),
-                || format!("the dilation angle ψ must satisfy 0 ≤ ψ ≤ φ = {phi}, got {psi}"),
+                || format!("the dilation angle ψ must satisfy 0 ≤ ψ ≤ φ = {phi:?}, got {psi:?}"),
                 "use a dilation angle between 0 and the friction angle, or omit it (ψ = φ)",
             );
         }
@@ -309,7 +383,7 @@ impl<'a> Checker<'a> {
             self.require(
                 gc.is_finite() && gc > 0.0,
                 &format!("{at}.dilatancy_strain"),
-                || format!("dilatancy_strain must be a plastic shear strain > 0, got {gc}"),
+                || format!("dilatancy_strain must be a plastic shear strain > 0, got {gc:?}"),
                 "use a strain > 0 (for example 0.2), or remove the key to keep ψ constant",
             );
             self.require(
@@ -323,7 +397,7 @@ impl<'a> Checker<'a> {
         self.require(
             non_negative(rho),
             &format!("{at}.density"),
-            || format!("density must be ≥ 0, got {rho}"),
+            || format!("density must be ≥ 0, got {rho:?}"),
             "use a density ≥ 0 (in kg/m³)",
         );
         if mode == Mode::Dynamic && rho == 0.0 {
@@ -401,6 +475,28 @@ impl<'a> Checker<'a> {
         }
     }
 
+    /// Every number in the file is 0 or of magnitude within
+    /// [`MIN_MAGNITUDE`, `MAX_MAGNITUDE`]: products of a few such inputs
+    /// (c·B, ρ·V²·L², V/Δt…) stay far inside f64, so no input overflows
+    /// or underflows the program.
+    fn magnitudes(&mut self) {
+        let Ok(raw) = self.text.parse::<toml::Table>() else {
+            return;
+        };
+        let mut found = Vec::new();
+        extreme_numbers("", &toml::Value::Table(raw), &mut found);
+        for (key, x) in found {
+            self.fail(
+                key,
+                format!(
+                    "{x:?} is beyond the magnitudes pfem computes with ({MIN_MAGNITUDE:e} … {MAX_MAGNITUDE:e}, or 0): \
+                     products of such inputs overflow or underflow"
+                ),
+                "use SI units, with values between 1e-30 and 1e30 in magnitude (or exactly 0)",
+            );
+        }
+    }
+
     fn unique<'s>(&mut self, seen: &mut HashMap<&'s str, String>, name: &'s str, at: String) {
         if let Some(first) = seen.get(name) {
             let msg = format!("the name \"{name}\" is already used by {first}");
@@ -438,7 +534,7 @@ impl<'a> Checker<'a> {
         self.require(
             positive(h),
             &format!("{at}.spacing"),
-            || format!("the particle spacing must be > 0 and finite, got {h}"),
+            || format!("the particle spacing must be > 0 and finite, got {h:?}"),
             "use a spacing > 0, a fraction of the body's size",
         );
         let v = b.velocity;
@@ -453,7 +549,7 @@ impl<'a> Checker<'a> {
             self.refinement(&format!("{at}.refine[{k}]"), b, z);
         }
         if shape_ok && is_fillable(b) {
-            self.body_size(&at, b);
+            self.body_size(&at, b, s.mesh.element);
         }
     }
 
@@ -465,7 +561,7 @@ impl<'a> Checker<'a> {
             &format!("{at}.spacing"),
             || {
                 format!(
-                    "a refinement spacing must be > 0 and < the body's spacing {}, got {s}",
+                    "a refinement spacing must be > 0 and < the body's spacing {:?}, got {s:?}",
                     b.spacing
                 )
             },
@@ -474,13 +570,13 @@ impl<'a> Checker<'a> {
         self.require(
             positive(g),
             &format!("{at}.grading"),
-            || format!("the grading must be > 0, got {g}"),
+            || format!("the grading must be > 0, got {g:?}"),
             "use a grading > 0, e.g. 0.5 (the default)",
         );
         self.require(
             non_negative(r),
             &format!("{at}.radius"),
-            || format!("the zone radius must be ≥ 0, got {r}"),
+            || format!("the zone radius must be ≥ 0, got {r:?}"),
             "use a radius ≥ 0",
         );
         let c = z.center;
@@ -492,15 +588,72 @@ impl<'a> Checker<'a> {
         );
     }
 
-    /// A fillable body must yield interior particles, and not too many.
-    fn body_size(&mut self, at: &str, b: &Body) {
+    /// A fillable body must be resolvable by its coordinates, scan a
+    /// bounded lattice, fit in memory and yield interior particles — in
+    /// that order, so that nothing unbounded runs before the bounds.
+    fn body_size(&mut self, at: &str, b: &Body, element: crate::scene::ElementKind) {
         let (lo, hi) = b.shape.bbox();
         let (w, t) = (hi[0] - lo[0], hi[1] - lo[1]);
+        let reach = lo.iter().chain(&hi).fold(0.0f64, |m, x| m.max(x.abs()));
+        let hmin = min_spacing(b);
+        if hmin < SPACING_RESOLUTION * reach {
+            let msg = format!(
+                "body \"{}\"'s finest spacing {} is below what its coordinates (up to {}) resolve: \
+                 at least {SPACING_RESOLUTION:e} of them",
+                b.name,
+                num(hmin),
+                num(reach)
+            );
+            self.fail(
+                format!("{at}.spacing"),
+                msg,
+                "move the scene near the origin, or use a coarser spacing",
+            );
+            return;
+        }
+        let scan = scan_estimate(b);
+        let most_scan = self.budget.scan(element);
+        if scan > most_scan {
+            let msg = format!(
+                "filling body \"{}\" scans about {scan:.1e} lattice points of its {} × {} bounding box, \
+                 more than the {most_scan:.1e} allowed ({SCAN_PER_PARTICLE} per particle that fits in {}, \
+                 at least {MIN_SCAN:e}; the budget is {})",
+                b.name,
+                num(w),
+                num(t),
+                gib(self.budget.memory),
+                source(&self.budget.memory_from, "limits.memory_gib", "--memory-gib"),
+            );
+            self.fail(
+                format!("{at}.spacing"),
+                msg,
+                "use a coarser spacing, refining only where needed with [[bodies.refine]]",
+            );
+            return;
+        }
+        let cell = |h: f64| h * h * 3f64.sqrt() / 2.0;
+        let area = b.shape.area();
+        let perimeter = perimeter(&b.shape.vertices());
+        let zones: f64 = b
+            .refine
+            .iter()
+            .map(|z| {
+                let reach = z.radius + (b.spacing - z.spacing) / z.grading;
+                let disc = std::f64::consts::PI * reach * reach;
+                area.min(disc) / cell(z.spacing)
+                    + perimeter.min(std::f64::consts::TAU * reach) / z.spacing
+            })
+            .sum();
+        let n = area / cell(b.spacing) + perimeter / b.spacing + zones;
+        self.particles += n;
+        if self.largest.as_ref().is_none_or(|(m, _)| n > *m) {
+            self.largest = Some((n, format!("{at}.spacing")));
+        }
         if !has_interior_particles(b) {
             let msg = format!(
                 "body \"{}\" is empty: a spacing of {} leaves no particle inside its {} × {} shape",
                 b.name,
-                b.spacing,
+                num(b.spacing),
                 num(w),
                 num(t)
             );
@@ -509,27 +662,149 @@ impl<'a> Checker<'a> {
                 msg,
                 "use a spacing several times smaller than the body's width and height",
             );
+        }
+    }
+
+    /// Deformable bodies may touch (layers) but not overlap: overlapping
+    /// bodies would be filled and meshed as one cloud, counting the shared
+    /// area twice.
+    fn bodies_apart(&mut self, s: &Scene) {
+        let ok: Vec<usize> = (0..s.bodies.len())
+            .filter(|&i| {
+                let b = &s.bodies[i];
+                shape_problem(&b.shape, true).is_none() && is_fillable(b)
+            })
+            .collect();
+        for (k, &j) in ok.iter().enumerate() {
+            let bj = &s.bodies[j];
+            for &i in &ok[..k] {
+                let bi = &s.bodies[i];
+                let h = bi.spacing.min(bj.spacing);
+                let depth = penetration(&bj.shape, &bi.shape, h);
+                if depth > OVERLAP_TOL * h {
+                    let msg = format!(
+                        "body \"{}\" overlaps body \"{}\": it reaches {} into it",
+                        bj.name,
+                        bi.name,
+                        num(depth)
+                    );
+                    self.fail(
+                        format!("bodies[{j}].shape"),
+                        msg,
+                        "make deformable bodies touch along a common edge at most (layers share their interface)",
+                    );
+                    return;
+                }
+            }
+        }
+    }
+
+    /// Quasi-static: every group of touching deformable bodies touches a
+    /// rigid body that never moves. Without one the program has a
+    /// rigid-body mode: the group moves as a block with whatever drives it,
+    /// dissipating nothing, and gravity does unbounded work.
+    fn support(&mut self, s: &Scene) {
+        if s.mode != Mode::QuasiStatic {
             return;
         }
-        let cell = |h: f64| h * h * 3f64.sqrt() / 2.0;
-        let area = b.shape.area();
-        let zones: f64 = b
-            .refine
-            .iter()
-            .map(|z| {
-                let reach = z.radius + (b.spacing - z.spacing) / z.grading;
-                area.min(std::f64::consts::PI * reach * reach) / cell(z.spacing)
-            })
-            .sum();
-        let n = area / cell(b.spacing) + zones;
-        if n > MAX_PARTICLES {
+        let n = s.bodies.len();
+        let mut group: Vec<usize> = (0..n).collect();
+        fn root(g: &mut [usize], mut i: usize) -> usize {
+            while g[i] != i {
+                g[i] = g[g[i]];
+                i = g[i];
+            }
+            i
+        }
+        for j in 0..n {
+            for i in 0..j {
+                let h = s.bodies[i].spacing.max(s.bodies[j].spacing);
+                if s.bodies[i].shape.distance_to(&s.bodies[j].shape) <= h {
+                    let (a, b) = (root(&mut group, i), root(&mut group, j));
+                    group[a.max(b)] = a.min(b);
+                }
+            }
+        }
+        let supported = |b: &Body| {
+            s.rigid_bodies
+                .iter()
+                .any(|r| !moves(r) && r.shape.distance_to(&b.shape) <= b.spacing * (1.0 + 1e-9))
+        };
+        let mut held = vec![false; n];
+        for i in 0..n {
+            if supported(&s.bodies[i]) {
+                let r = root(&mut group, i);
+                held[r] = true;
+            }
+        }
+        if let Some(i) = (0..n).find(|&i| !held[root(&mut group, i)]) {
+            let msg = format!(
+                "body \"{}\" touches no fixed rigid body: in quasi-static mode nothing holds it, so it \
+                 moves as a rigid block with whatever drives it and dissipates nothing (a rigid-body \
+                 mode of the program)",
+                s.bodies[i].name
+            );
             self.fail(
-                format!("{at}.spacing"),
-                format!(
-                    "body \"{}\" would need about {n:.1e} particles (limit {MAX_PARTICLES:.0e})",
-                    b.name
-                ),
-                "use a coarser spacing, refining only where needed with [[bodies.refine]]",
+                format!("bodies[{i}].shape"),
+                msg,
+                "add a fixed [[rigid_bodies]] floor or walls touching it (no velocity), or set mode = \"dynamic\"",
+            );
+        }
+    }
+
+    /// The scene's particles fit in memory, and its output on disk.
+    fn work(&mut self, s: &Scene) {
+        let most = self.budget.particles(s.mesh.element);
+        if let Some((_, key)) = self.largest.clone() {
+            if self.particles > most {
+                let msg = format!(
+                    "the scene needs about {:.1e} {:?} particles, more than the {most:.1e} that fit \
+                     in a memory budget of {}: {}",
+                    self.particles,
+                    s.mesh.element,
+                    gib(self.budget.memory),
+                    source(&self.budget.memory_from, "limits.memory_gib", "--memory-gib"),
+                );
+                self.fail(
+                    key,
+                    msg,
+                    "use a coarser spacing (refining only where needed with [[bodies.refine]]), \
+                     or raise limits.memory_gib / --memory-gib if the machine has the memory",
+                );
+                return;
+            }
+        }
+        let steps = s.time.steps as f64;
+        let rigid = s.rigid_bodies.len() as f64;
+        let frames = if s.output.vtk && s.output.every >= 1 {
+            (steps / s.output.every as f64).floor() + 2.0
+        } else {
+            0.0
+        };
+        use super::budget::{FRAME_BYTES_PER_PARTICLE, RIGID_ROW_BYTES, ROW_BYTES};
+        let rows = steps * (ROW_BYTES + RIGID_ROW_BYTES * rigid);
+        let vtk =
+            frames * (self.particles * FRAME_BYTES_PER_PARTICLE + RIGID_ROW_BYTES * 16.0 * rigid);
+        let bytes = rows + vtk;
+        if bytes > self.budget.disk {
+            let key = if vtk > rows {
+                "output.every"
+            } else {
+                "time.steps"
+            };
+            let msg = format!(
+                "the run would write about {} ({frames:.0} VTK frames of about {:.1e} particles, \
+                 and a history row for each of {steps:.0} steps), more than the {} allowed: {}",
+                gib(bytes),
+                self.particles,
+                gib(self.budget.disk),
+                source(&self.budget.disk_from, "limits.disk_gib", "--disk-gib"),
+            );
+            self.fail(
+                key,
+                msg,
+                "write fewer frames (a larger output.every, or output.vtk = false), run fewer steps, \
+                 or raise limits.disk_gib / --disk-gib",
             );
         }
     }
@@ -559,21 +834,63 @@ impl<'a> Checker<'a> {
             Interface::Friction(mu) => self.require(
                 non_negative(mu),
                 &format!("{at}.interface.friction"),
-                || format!("the friction coefficient μ must be ≥ 0, got {mu}"),
+                || format!("the friction coefficient μ must be ≥ 0, got {mu:?}"),
                 "use a friction coefficient ≥ 0, e.g. { friction = 0.3 }",
             ),
             Interface::Adhesion(a) => self.require(
                 non_negative(a) && a <= 1.0,
                 &format!("{at}.interface.adhesion"),
-                || format!("the adhesion factor must be in [0, 1], got {a}"),
+                || format!("the adhesion factor must be in [0, 1], got {a:?}"),
                 "use a fraction of the cohesion between 0 and 1, e.g. { adhesion = 0.5 }",
             ),
             Interface::Smooth | Interface::Rough => {}
         }
         self.motion(s, &at, r);
-        if self.shape(&format!("{at}.shape"), &r.shape, false) {
+        if self.shape(&format!("{at}.shape"), &r.shape, false) && self.rigid_size(s, &at, r) {
             self.contact(s, &at, r);
         }
+    }
+
+    /// A rigid body is at most [`RIGID_SIZE_RATIO`] times the largest
+    /// deformable body, and its area is finite (its mass, inertia and
+    /// outline are computed from it).
+    fn rigid_size(&mut self, s: &Scene, at: &str, r: &RigidBody) -> bool {
+        let soil = s
+            .bodies
+            .iter()
+            .filter(|b| shape_problem(&b.shape, true).is_none())
+            .map(|b| b.shape.size())
+            .fold(0.0, f64::max);
+        let size = r.shape.size();
+        let area = r.shape.area();
+        if soil > 0.0 && !(size <= RIGID_SIZE_RATIO * soil && area.is_finite()) {
+            let msg = if size.is_finite() && area.is_finite() {
+                format!(
+                    "rigid body \"{}\" is {} across, more than {RIGID_SIZE_RATIO:e} times the largest \
+                     deformable body ({})",
+                    r.name,
+                    num(size),
+                    num(soil)
+                )
+            } else {
+                format!(
+                    "rigid body \"{}\" is too large to compute with: its size or area overflows",
+                    r.name
+                )
+            };
+            let suffix = match r.shape {
+                Shape::Circle { .. } => ".circle.radius",
+                Shape::Rectangle { .. } => ".rectangle",
+                Shape::Polygon { .. } => ".polygon.points",
+            };
+            self.fail(
+                format!("{at}.shape{suffix}"),
+                msg,
+                "size the rigid body to the soil it touches (a wall or floor need only span the soil)",
+            );
+            return false;
+        }
+        true
     }
 
     /// Prescribed motion (velocity or table) or free motion (mass, inertia,
@@ -631,7 +948,7 @@ impl<'a> Checker<'a> {
                     Some(m) => self.require(
                         positive(m),
                         &format!("{at}.mass"),
-                        || format!("the mass of a free body must be > 0, got {m}"),
+                        || format!("the mass of a free body must be > 0, got {m:?}"),
                         "give the mass per unit thickness in kg/m, e.g. mass = 50.0",
                     ),
                 }
@@ -639,17 +956,28 @@ impl<'a> Checker<'a> {
                     self.require(
                         positive(i),
                         &format!("{at}.inertia"),
-                        || format!("the rotational inertia must be > 0, got {i}"),
+                        || format!("the rotational inertia must be > 0, got {i:?}"),
                         "give it in kg·m per unit thickness, or remove it to use the shape's (uniform density)",
                     );
                 }
-                let loads = [r.force[0], r.force[1], r.moment, r.angular_velocity];
+                let f = r.force;
                 self.require(
-                    loads.iter().all(|x| x.is_finite()),
+                    f.iter().all(|x| x.is_finite()),
                     &format!("{at}.force"),
-                    || "force, moment and angular_velocity must be finite".to_string(),
-                    "use finite numbers",
+                    || format!("the force must be finite, got {f:?}"),
+                    "use finite numbers [fx, fy] in N per unit thickness",
                 );
+                for (key, x) in [
+                    ("moment", r.moment),
+                    ("angular_velocity", r.angular_velocity),
+                ] {
+                    self.require(
+                        x.is_finite(),
+                        &format!("{at}.{key}"),
+                        || format!("{key} must be finite, got {x:?}"),
+                        "use a finite number",
+                    );
+                }
                 if r.velocity_table.is_some() {
                     self.fail(
                         format!("{at}.velocity_table"),
@@ -730,7 +1058,7 @@ impl<'a> Checker<'a> {
                     r.name,
                     num(d),
                     b.name,
-                    b.spacing
+                    num(b.spacing)
                 );
                 self.fail(
                     format!("{at}.shape"),
@@ -818,6 +1146,25 @@ impl<'a> Checker<'a> {
     }
 }
 
+/// Where a budget figure comes from, for a message.
+fn source(from: &Source, key: &str, flag: &str) -> String {
+    match from {
+        Source::Machine(what) => format!("a share of {what}"),
+        Source::Scene => format!("the scene's {key}"),
+        Source::Flag => format!("the {flag} flag"),
+    }
+}
+
+/// Length of the closed polygon through `v`.
+fn perimeter(v: &[[f64; 2]]) -> f64 {
+    (0..v.len())
+        .map(|k| {
+            let (a, b) = (v[k], v[(k + 1) % v.len()]);
+            (b[0] - a[0]).hypot(b[1] - a[1])
+        })
+        .sum()
+}
+
 /// Whether a rigid body can move: free, a table with a nonzero velocity in
 /// some row, or a nonzero velocity.
 fn moves(r: &RigidBody) -> bool {
@@ -866,7 +1213,7 @@ fn shape_problem(shape: &Shape, deformable: bool) -> Option<(String, String, Str
             if !positive(*radius) {
                 return p(
                     ".circle.radius",
-                    format!("the circle's radius must be > 0, got {radius}"),
+                    format!("the circle's radius must be > 0, got {radius:?}"),
                     "use a radius > 0",
                 );
             }
@@ -885,6 +1232,12 @@ fn shape_problem(shape: &Shape, deformable: bool) -> Option<(String, String, Str
 /// What is wrong with a polygon's points: `(message, fix)`, or `None`.
 fn polygon_problem(v: &[[f64; 2]]) -> Option<(String, &'static str)> {
     let n = v.len();
+    if n > MAX_POLYGON_POINTS {
+        return Some((
+            format!("a polygon may have at most {MAX_POLYGON_POINTS} points, got {n}"),
+            "describe the outline with fewer corners (the particles resolve it, not the points)",
+        ));
+    }
     if n < 3 {
         return Some((
             format!("a polygon needs at least 3 points, got {n}"),
@@ -959,33 +1312,114 @@ fn crossing_edges(v: &[[f64; 2]]) -> Option<(usize, usize)> {
     None
 }
 
+/// Most boundary samples [`penetration`] takes of one shape.
+const MAX_SAMPLES: usize = 400_000;
+
 /// How deep `rigid` reaches into `soil` (0 when they only touch): the largest
-/// depth of points sampled every `h/4` along either boundary inside the other.
+/// depth of points sampled along either boundary inside the other, every
+/// `h/4` (or, for a boundary longer than [`MAX_SAMPLES`]·h/4, at that many
+/// points). Of the rigid boundary only the parts within one spacing of the
+/// soil's bounding box are sampled: a rigid body far larger than the soil
+/// costs no more than one its size.
 fn penetration(rigid: &Shape, soil: &Shape, h: f64) -> f64 {
-    let samples = |s: &Shape| {
-        let segments =
-            ((std::f64::consts::TAU * s.size() / (h / 4.0)).ceil() as usize).clamp(64, 100_000);
-        let outline = s.outline(segments);
-        let mut pts = Vec::new();
+    let (lo, hi) = soil.bbox();
+    let near = ([lo[0] - h, lo[1] - h], [hi[0] + h, hi[1] + h]);
+    let samples = |s: &Shape, window: Option<([f64; 2], [f64; 2])>| {
+        let segments = ((std::f64::consts::TAU * s.size() / (h / 4.0)).ceil()).clamp(64.0, 4096.0);
+        let outline = s.outline(segments as usize);
         let n = outline.len();
-        for k in 0..n {
-            let (a, b) = (outline[k], outline[(k + 1) % n]);
+        let pieces: Vec<([f64; 2], [f64; 2])> = (0..n)
+            .filter_map(|k| {
+                let (a, b) = (outline[k], outline[(k + 1) % n]);
+                match window {
+                    Some(w) => clip(a, b, w),
+                    None => Some((a, b)),
+                }
+            })
+            .collect();
+        let total: f64 = pieces
+            .iter()
+            .map(|(a, b)| (b[0] - a[0]).hypot(b[1] - a[1]))
+            .sum();
+        let step = (h / 4.0).max(total / MAX_SAMPLES as f64);
+        let mut pts = Vec::new();
+        for (a, b) in pieces {
             let len = (b[0] - a[0]).hypot(b[1] - a[1]);
-            let m = ((len / (h / 4.0)).ceil() as usize).clamp(1, 100_000);
-            pts.extend((0..m).map(|t| {
+            let m = ((len / step).ceil() as usize).clamp(1, MAX_SAMPLES);
+            pts.extend((0..=m).map(|t| {
                 let t = t as f64 / m as f64;
                 [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])]
             }));
         }
         pts
     };
-    let into_soil = samples(rigid)
+    let into_soil = samples(rigid, Some(near))
         .into_iter()
         .map(|p| -soil.project(p).distance);
-    let into_rigid = samples(soil)
+    let into_rigid = samples(soil, None)
         .into_iter()
         .map(|p| -rigid.project(p).distance);
     into_soil.chain(into_rigid).fold(0.0, f64::max)
+}
+
+/// The part of segment `a–b` inside box `w` (Liang–Barsky), if any.
+fn clip(a: [f64; 2], b: [f64; 2], w: ([f64; 2], [f64; 2])) -> Option<([f64; 2], [f64; 2])> {
+    let d = [b[0] - a[0], b[1] - a[1]];
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for k in 0..2 {
+        for (p, q) in [(-d[k], a[k] - w.0[k]), (d[k], w.1[k] - a[k])] {
+            if p == 0.0 {
+                if q < 0.0 {
+                    return None;
+                }
+            } else {
+                let r = q / p;
+                if p < 0.0 {
+                    t0 = t0.max(r);
+                } else {
+                    t1 = t1.min(r);
+                }
+            }
+        }
+    }
+    (t0 <= t1).then(|| {
+        let at = |t: f64| [a[0] + t * d[0], a[1] + t * d[1]];
+        (at(t0), at(t1))
+    })
+}
+
+/// Smallest magnitude of a nonzero number in a scene.
+pub const MIN_MAGNITUDE: f64 = 1e-30;
+/// Largest magnitude of a number in a scene.
+pub const MAX_MAGNITUDE: f64 = 1e30;
+
+/// Numbers of `v` (keys below `path`) that are nonzero with a magnitude
+/// outside [`MIN_MAGNITUDE`, `MAX_MAGNITUDE`] (non-finite ones are left to
+/// the checks of their keys): `(key, value)` in file order.
+fn extreme_numbers(path: &str, v: &toml::Value, found: &mut Vec<(String, f64)>) {
+    match v {
+        toml::Value::Table(t) => {
+            for (k, w) in t {
+                let sub = if path.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{path}.{k}")
+                };
+                extreme_numbers(&sub, w, found);
+            }
+        }
+        toml::Value::Array(a) => {
+            for (i, w) in a.iter().enumerate() {
+                extreme_numbers(&format!("{path}[{i}]"), w, found);
+            }
+        }
+        toml::Value::Float(x) if x.is_finite() && *x != 0.0 => {
+            if !(MIN_MAGNITUDE..=MAX_MAGNITUDE).contains(&x.abs()) {
+                found.push((path.to_string(), *x));
+            }
+        }
+        _ => {}
+    }
 }
 
 /// Arrays of `raw` (the file) whose counterpart in `parsed` (the scene

@@ -213,6 +213,33 @@ fn for_each_interior(body: &Body, mut f: impl FnMut(Point) -> ControlFlow<()>) -
     ControlFlow::Continue(())
 }
 
+/// An upper bound, in O(levels × zones), of the lattice points and rows
+/// [`for_each_interior`] visits for `body` (it scans boxes, not the shape:
+/// a sliver polygon scans its whole bounding box). Infinite when a spacing
+/// is not positive and finite.
+pub fn scan_estimate(body: &Body) -> f64 {
+    if !is_fillable(body) {
+        return f64::INFINITY;
+    }
+    let top = level_for(body.spacing, min_spacing(body)).min(MAX_LEVEL);
+    let mut n = 0.0;
+    for l in 0..=top {
+        let hl = body.spacing / f64::from(1u32 << l);
+        let dy = hl * 3f64.sqrt() / 2.0;
+        let boxes = level_boxes(body, l);
+        let (mut ylo, mut yhi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for (lo, hi) in &boxes {
+            n += ((hi[0] - lo[0]) / hl + 2.0) * ((hi[1] - lo[1]) / dy + 2.0);
+            ylo = ylo.min(lo[1]);
+            yhi = yhi.max(hi[1]);
+        }
+        if !boxes.is_empty() {
+            n += ((yhi - ylo) / dy + 2.0) * boxes.len() as f64;
+        }
+    }
+    n
+}
+
 /// Top-left vertex: largest y, then smallest x.
 fn top_left(v: &[Point]) -> Option<Point> {
     v.iter().copied().reduce(|best, p| {

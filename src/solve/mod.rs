@@ -69,7 +69,7 @@ pub enum SolveError {
         iterations: u32,
     },
     /// Numerical trouble.
-    #[error("the interior-point solver failed numerically (Clarabel: {0:?}); the mesh may contain degenerate elements")]
+    #[error("the interior-point solver failed numerically (Clarabel: {0:?}): the program is too ill-conditioned to factorise; try a smaller time step, a coarser jitter-free cloud, or solver.refinement = true")]
     Numerical(SolverStatus),
     /// Clarabel rejected its input.
     #[error("Clarabel rejected the program: {0}")]

@@ -18,12 +18,25 @@ fn bad_scenes() -> Vec<PathBuf> {
     v
 }
 
+/// Longest first line of a scene error: a message states the problem in a
+/// sentence (a number once printed as 402 digits).
+const MAX_MESSAGE: usize = 400;
+
+/// Seconds a refusal may take before it counts as a hang: the work bounds
+/// are O(1) and checked before anything is scanned, so a refusal takes
+/// milliseconds; this guard only catches a check that walks a lattice or
+/// samples an outline without bound (once 9 s and forever).
+const HANG_S: f64 = 10.0;
+
 #[test]
 fn check_rejects_every_bad_scene_with_exit_2_naming_file_and_key() {
     let scenes = bad_scenes();
-    assert!(scenes.len() >= 8);
+    assert!(scenes.len() >= 60);
     for path in scenes {
+        let start = std::time::Instant::now();
         let out = pfem().arg("check").arg(&path).output().unwrap();
+        let took = start.elapsed().as_secs_f64();
+        assert!(took < HANG_S, "{}: check took {took:.1} s", path.display());
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(
             out.status.code(),
@@ -60,6 +73,12 @@ fn check_rejects_every_bad_scene_with_exit_2_naming_file_and_key() {
             path.display()
         );
         assert!(
+            first.chars().count() <= MAX_MESSAGE,
+            "{}: a {}-character message",
+            path.display(),
+            first.chars().count()
+        );
+        assert!(
             out.stdout.is_empty(),
             "{}: check printed a result for a bad scene",
             path.display()
@@ -72,6 +91,7 @@ fn run_on_a_bad_scene_writes_nothing() {
     let tmp = crate::common::fresh_dir("cli", "bad_scenes");
     for path in bad_scenes() {
         let out_dir = tmp.join(path.file_stem().unwrap());
+        let start = std::time::Instant::now();
         let out = pfem()
             .arg("run")
             .arg(&path)
@@ -79,6 +99,8 @@ fn run_on_a_bad_scene_writes_nothing() {
             .arg(&out_dir)
             .output()
             .unwrap();
+        let took = start.elapsed().as_secs_f64();
+        assert!(took < HANG_S, "{}: run took {took:.1} s", path.display());
         assert_eq!(out.status.code(), Some(2), "{}", path.display());
         assert!(
             !out_dir.exists(),
