@@ -32,7 +32,7 @@ pub struct RunOptions {
 }
 
 /// Version of the checkpoint format; a checkpoint of another is refused.
-pub const CHECKPOINT_FORMAT: u32 = 1;
+pub const CHECKPOINT_FORMAT: u32 = 2;
 
 /// A checkpoint: everything a resumed run needs to continue bit for bit.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -110,7 +110,7 @@ fn foreign(ck: &Checkpoint, scene: &Scene) -> Option<String> {
         .chain(&p.spacing)
         .chain(&p.mean_stress)
         .chain(&p.plastic_strain)
-        .chain(std::iter::once(&ck.state.time))
+        .chain([&ck.state.time, &ck.state.next_dt])
         .all(|x| x.is_finite());
     if !finite {
         return Some("it holds a non-finite value".into());

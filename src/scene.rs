@@ -87,13 +87,23 @@ pub struct TimeSettings {
     /// a too-large move (default 4).
     #[serde(default = "default_max_retries")]
     pub max_retries: u32,
-    /// Run to rest: end the run early, at the first step whose kinetic
-    /// energy is below this fraction of the largest kinetic energy seen so
-    /// far (so only after the peak), once no prescribed rigid body moves any
-    /// more ([`crate::rigid::Rigid::still_from`]); `steps` stays the most
+    /// Run to rest: end the run early, once the kinetic energy has stayed
+    /// below this fraction of the largest kinetic energy seen so far (so
+    /// only after the peak) for `rest_window` steps in a row, with no
+    /// prescribed rigid body moving any more
+    /// ([`crate::rigid::Rigid::still_from`]); `steps` stays the most
     /// steps. Unset: run all `steps`.
     #[serde(default)]
     pub stop_at_rest: Option<f64>,
+    /// Steps in a row the kinetic energy must stay below `stop_at_rest`
+    /// for the run to count as at rest (default 10): one quiet step is not
+    /// rest — a step can stall a flow that moves again the next.
+    #[serde(default = "default_rest_window")]
+    pub rest_window: usize,
+}
+
+fn default_rest_window() -> usize {
+    10
 }
 
 fn default_max_crossing() -> f64 {

@@ -23,6 +23,11 @@ pub struct State {
     /// The last step's triangles (for `mesh.alpha_keep`; empty otherwise).
     #[serde(default)]
     pub mesh: Vec<[u64; 3]>,
+    /// The most Δt the next dynamic step may start from (0 before the
+    /// first step: the scene's): the last accepted Δt, doubled if it needed
+    /// no retry ([`crate::step::retry`]).
+    #[serde(default)]
+    pub next_dt: f64,
 }
 
 impl State {
@@ -39,6 +44,7 @@ impl State {
             time: 0.0,
             step: 0,
             mesh: Vec::new(),
+            next_dt: 0.0,
         }
     }
 }

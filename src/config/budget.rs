@@ -4,7 +4,7 @@
 //! Validation estimates, in O(1) per body, zone and rigid body, the work a
 //! scene asks for — lattice points the fill scans, particles it keeps,
 //! bytes the run holds and writes — and refuses a scene over its
-//! [`Budget`] (docs/design.md §7 "Bounded work"). The budget is the
+//! [`Budget`] (docs/design.md §10). The budget is the
 //! machine's: its memory (the cgroup limit where one is set, else
 //! `MemTotal`), the free space where the output goes; a scene's `[limits]`
 //! or the `--memory-gib` / `--disk-gib` flags replace either.

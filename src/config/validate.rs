@@ -252,6 +252,13 @@ impl<'a> Checker<'a> {
                 "set mode = \"dynamic\", or remove stop_at_rest",
             );
         }
+        let w = s.time.rest_window;
+        self.require(
+            (1..=1_000_000).contains(&w),
+            "time.rest_window",
+            || format!("rest_window must be in 1 … 1000000 steps, got {w}"),
+            "use rest_window = 10 (the default)",
+        );
         let mc = s.time.max_crossing;
         self.require(
             positive(mc) && mc <= 2.0,

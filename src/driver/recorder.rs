@@ -99,9 +99,11 @@ impl<'a> Recorder<'a> {
         // Every rank holds the same broadcast kinetic energy, so every rank
         // stops at the same step. Rest counts only once no prescribed body
         // moves any more.
-        self.at_rest = scene.time.stop_at_rest.is_some_and(|r| {
+        let quiet = scene.time.stop_at_rest.is_some_and(|r| {
             res.kinetic_energy < r * self.acc.max_kinetic_energy.max(res.kinetic_energy)
         }) && state.rigid.iter().all(|b| b.still_from(state.time));
+        self.acc.quiet_steps = if quiet { self.acc.quiet_steps + 1 } else { 0 };
+        self.at_rest = quiet && self.acc.quiet_steps >= scene.time.rest_window;
         let last_step = step == scene.time.steps || self.at_rest;
         let t_output = Instant::now();
         if scene.output.vtk && (step.is_multiple_of(scene.output.every) || last_step) {

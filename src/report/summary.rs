@@ -35,6 +35,10 @@ pub struct Accumulated {
     /// its reduced tolerances only).
     #[serde(default)]
     pub almost_solved: u64,
+    /// Steps in a row, up to the last, below the rest threshold
+    /// (`time.stop_at_rest`).
+    #[serde(default)]
+    pub quiet_steps: usize,
 }
 
 /// The figures of the last solved step.

@@ -1,8 +1,14 @@
 //! Step-size control: after a solver failure, or (dynamic mode) a particle
 //! moving more than `time.max_crossing` of its spacing, the step is retried
 //! with Δt/2, up to `time.max_retries` times; a step that still moves a
-//! particle too far is not accepted, and the run stops naming it. Every
-//! rank takes the same decisions from the same broadcast fields.
+//! particle too far is not accepted, and the run stops naming it. A
+//! dynamic step starts from the last accepted Δt — [`GROWTH`] times it
+//! when that step needed no retry — and at most the scene's: jumping back to the full Δt right after a
+//! step that needed Δt/16 let one implicit step take up the whole
+//! deceleration of a moving column — its kinetic energy 0.51 → 4e-5 in one
+//! step at 50× the column's Δt, accelerating again at Δt/16 the next, every
+//! other step frozen (docs/design.md §2.4 "Step size"). Every rank takes the same
+//! decisions from the same broadcast fields.
 
 use super::recover::StepResult;
 use super::remesh::Mesh;
@@ -25,7 +31,21 @@ pub struct Accepted<T> {
     pub retries: u32,
 }
 
-/// Runs `attempt` at the scene's Δt, halving it after a failure or an
+/// Most a dynamic step's Δt grows over the last accepted one.
+pub const GROWTH: f64 = 2.0;
+
+/// The Δt a step is first tried with: the scene's, or in dynamic mode at
+/// most `state.next_dt` (the last accepted Δt, × [`GROWTH`] when it needed
+/// no retry).
+pub fn first_dt(ctx: &Context, state: &State) -> f64 {
+    let dt = ctx.scene.time.dt;
+    match ctx.scene.mode {
+        Mode::Dynamic if state.next_dt > 0.0 => dt.min(state.next_dt),
+        _ => dt,
+    }
+}
+
+/// Runs `attempt` at [`first_dt`], halving it after a failure or an
 /// excessive crossing while retries remain.
 ///
 /// # Errors
@@ -38,7 +58,7 @@ pub fn halving<T>(
     mut attempt: impl FnMut(f64) -> Result<(T, StepResult), Unsolved>,
 ) -> Result<Accepted<T>, Error> {
     let scene = ctx.scene;
-    let mut dt = scene.time.dt;
+    let mut dt = first_dt(ctx, state);
     let mut retries = 0;
     loop {
         let can_retry = retries < scene.time.max_retries;

@@ -64,6 +64,11 @@ pub fn update(ctx: &Context, state: &mut State, solved: &Solved) {
     }
     state.time += dt;
     state.step += 1;
+    state.next_dt = if solved.retries == 0 {
+        super::retry::GROWTH * dt
+    } else {
+        dt
+    };
 }
 
 /// Velocity of a free particle that lands on a rigid body with outward

@@ -15,6 +15,7 @@ mod assembly_parts;
 mod cli;
 mod config_scenes;
 mod contact_forces;
+mod fuzz;
 mod output_files;
 mod output_vtk;
 mod partition_mesh;

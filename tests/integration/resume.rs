@@ -372,6 +372,14 @@ fn a_checkpoint_of_another_scene_or_a_corrupted_one_is_refused_untouched() {
     std::fs::write(&ck_path, ck.to_string()).unwrap();
     assert_refused_untouched(&scene, &dir, "differ in length");
 
+    std::fs::write(&ck_path, &good[..good.len() / 2]).unwrap();
+    assert_refused_untouched(&scene, &dir, "EOF while parsing");
+
+    let mut ck: serde_json::Value = serde_json::from_str(&good).unwrap();
+    ck["state"]["time"] = "soon".into();
+    std::fs::write(&ck_path, ck.to_string()).unwrap();
+    assert_refused_untouched(&scene, &dir, "invalid type");
+
     // The same scene with more steps (and other output) continues.
     std::fs::write(&ck_path, &good).unwrap();
     let longer = scene_with_steps(CHECKPOINT_EVERY + 3, &dir);

@@ -10,6 +10,7 @@ mod column;
 mod common;
 mod failure_plane;
 mod footing;
+mod fuzz;
 mod ranks;
 mod records;
 mod repose;
@@ -44,6 +45,7 @@ enum Bench {
     Repose(repose::Args),
     Ranks(ranks::Args),
     Scaling(scaling::Args),
+    Fuzz(fuzz::Args),
 }
 
 fn main() -> std::process::ExitCode {
@@ -58,6 +60,7 @@ fn main() -> std::process::ExitCode {
         Bench::Repose(args) => repose::run(args, out),
         Bench::Ranks(args) => ranks::run(args, out),
         Bench::Scaling(args) => scaling::run(args, out),
+        Bench::Fuzz(args) => fuzz::run(args, out),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
