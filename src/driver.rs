@@ -176,22 +176,31 @@ const OUTPUT_FILES: [&str; 7] = [
 /// Removes what an earlier run left in `out` — its step files, series,
 /// records and checkpoint, and nothing else — so that a fresh run into an
 /// old directory leaves no file of the old run behind for a reader or a
-/// later `--resume` to pick up.
+/// later `--resume` to pick up. Says on stderr how many it removed.
 fn remove_stale_outputs(out: &Path) -> Result<(), Error> {
     let io = |path: &Path| {
         let path = path.to_path_buf();
         move |source| Error::Io { path, source }
     };
+    let mut removed = 0;
     for entry in std::fs::read_dir(out).map_err(io(out))? {
         let path = entry.map_err(io(out))?.path();
         let Some(name) = path.file_name().and_then(|n| n.to_str()) else {
             continue;
         };
-        let step_file =
-            name.starts_with("particles_") && (name.ends_with(".vtu") || name.ends_with(".pvtu"));
+        let step_file = (name.starts_with("particles_") || name.starts_with("rigid_"))
+            && (name.ends_with(".vtu") || name.ends_with(".pvtu"));
         if (step_file || OUTPUT_FILES.contains(&name)) && path.is_file() {
             std::fs::remove_file(&path).map_err(io(&path))?;
+            removed += 1;
         }
+    }
+    if removed > 0 {
+        eprintln!(
+            "removed {removed} file(s) of an earlier run from {} (step files, series, records, \
+             checkpoint; other files are left)",
+            out.display()
+        );
     }
     Ok(())
 }

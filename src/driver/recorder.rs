@@ -163,6 +163,7 @@ impl<'a> Recorder<'a> {
         let first_step = acc.first_forces.is_empty();
         if first_step {
             acc.first_forces = res.forces.clone();
+            acc.first_velocities = state.rigid.iter().map(|r| r.velocity).collect();
             acc.area_initial = Some(solved.mesh.area);
             acc.failure_angle = self.column.and_then(|c| c.failure_angle(state, res));
         }

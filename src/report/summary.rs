@@ -18,6 +18,10 @@ pub struct Accumulated {
     pub series: Vec<(f64, String, u32)>,
     /// Rigid-body forces of the first step.
     pub first_forces: Vec<[f64; 2]>,
+    /// Rigid-body velocities of the first step (the direction its forces
+    /// are read along).
+    #[serde(default)]
+    pub first_velocities: Vec<[f64; 2]>,
     /// Mesh area of the first step.
     pub area_initial: Option<f64>,
     /// Largest kinetic energy seen.
@@ -188,11 +192,9 @@ pub fn summarise(run: &RunRecords) -> Summary {
         pressure_unconverged_steps: acc.pressure_unconverged,
         almost_solved_steps: acc.almost_solved,
         stopped_at_rest: run.stopped_at_rest,
-        bearing_capacity_factor: scene
-            .report
-            .bearing_capacity
-            .as_ref()
-            .and_then(|name| bearing_capacity(scene, state, name, &acc.first_forces)),
+        bearing_capacity_factor: scene.report.bearing_capacity.as_ref().and_then(|name| {
+            bearing_capacity(scene, state, name, &acc.first_forces, &acc.first_velocities)
+        }),
         granular_column: run
             .column
             .map(|c| c.summary(state, run.final_mesh, acc.failure_angle)),

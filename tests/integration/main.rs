@@ -22,4 +22,5 @@ mod partition_mesh;
 mod parts_dynamic;
 mod penetration;
 mod resume;
+mod step_size;
 mod units;

@@ -226,8 +226,9 @@ fn charts_have_the_right_format_and_size() {
 /// and touches no other file.
 #[test]
 fn a_fresh_run_clears_an_earlier_runs_files_only() {
-    const STALE: [&str; 5] = [
+    const STALE: [&str; 6] = [
         "particles_09999.vtu",
+        "rigid_09999.vtu",
         "particles_09999_r3.vtu",
         "particles_09999.pvtu",
         "checkpoint.json",

@@ -255,6 +255,44 @@ fn velocity_table_drives_a_body_by_its_integral() {
     }
 }
 
+/// A footing whose velocity table brings it to rest still has a bearing
+/// capacity: F/(c·B) is read along the first step's motion, whose force it
+/// is (it was read along the last velocity, zero, and written as null).
+/// The quasi-static limit load does not depend on the speed, so it is the
+/// factor of the table that keeps moving, to the solver's tolerance.
+#[test]
+fn a_footing_brought_to_rest_by_its_table_keeps_its_bearing_capacity() {
+    let text = std::fs::read_to_string("tests/scenes/table_footing.toml").unwrap();
+    let moving = "velocity_table = [[0.0, 0.0, -1.0], [0.02, 0.0, -3.0]]";
+    assert_eq!(text.matches(moving).count(), 1);
+    let dir = fresh_dir("penetration", "table_stops");
+    std::fs::create_dir_all(&dir).unwrap();
+    let stopping = dir.join("table_stops.toml");
+    std::fs::write(
+        &stopping,
+        text.replace(
+            moving,
+            "velocity_table = [[0.0, 0.0, -1.0], [0.02, 0.0, 0.0]]",
+        ),
+    )
+    .unwrap();
+    let factor = |scene: &Path, name: &str| {
+        let out = fresh_dir("penetration", name);
+        run_binary(scene, &out, 1);
+        let s: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap())
+                .unwrap();
+        s["bearing_capacity_factor"]
+            .as_f64()
+            .unwrap_or_else(|| panic!("{name}: no bearing_capacity_factor in {s}"))
+    };
+    let (go, stop) = (
+        factor(Path::new("tests/scenes/table_footing.toml"), "table_goes"),
+        factor(&stopping, "table_stopped"),
+    );
+    assert!((stop - go).abs() < 1e-5 * go, "{stop} against {go}");
+}
+
 /// A free square out of contact under gravity, an applied force and
 /// moment (tests/scenes/free_spin.toml): V = V₀ + Δt·(g + F/M) and
 /// ω = ω₀ + Δt·M_a/I each step, with I the uniform square's M·(w² + h²)/12;

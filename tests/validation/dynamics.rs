@@ -253,10 +253,11 @@ fn sliding_block_decelerates_at_mu_g_and_stops_after_v0_squared_over_2_mu_g() {
     }
 }
 
-/// Run to rest (`time.stop_at_rest`): the sliding block's run ends at the
-/// first step whose kinetic energy is below 10⁻⁴ of its peak (the launch),
-/// that is within a step of the exact stop at v₀/(μg) = 0.5097 s, well
-/// before the 140 steps (0.7 s) the scene allows. The block is then at rest,
+/// Run to rest (`time.stop_at_rest`): the sliding block's kinetic energy
+/// first falls below 10⁻⁴ of its peak (the launch) within a step of the
+/// exact stop at v₀/(μg) = 0.5097 s, and the run ends `time.rest_window`
+/// steps later — one quiet step is not rest — well before the 140 steps
+/// (0.7 s) the scene allows. The block is then at rest,
 /// so it lies where the run of all 140 steps leaves it: x to 1e-9 m; in y it
 /// may still settle by the last sliding gap μ|v_t|Δt, where the last
 /// sliding step's speed is at most its loss μgΔt: below μ²gΔt² = 2.2e-5 m
@@ -279,9 +280,12 @@ fn run_to_rest_ends_the_sliding_block_within_a_step_of_v0_over_mu_g() {
     println!("stopped at rest after {steps} steps, t = {t_end:.4} s (v0/(μg) = {t_stop:.4} s)");
     assert!(rest.stopped_at_rest);
     assert!(steps < base.time.steps);
+    let window = base.time.rest_window as f64;
+    let t_quiet = t_end - (window - 1.0) * dt;
     assert!(
-        t_end > t_stop && t_end < t_stop + 2.0 * dt,
-        "run ended at {t_end} s, the block stops at {t_stop} s (Δt = {dt})"
+        t_quiet > t_stop && t_quiet < t_stop + 2.0 * dt,
+        "run ended at {t_end} s, {window} quiet steps after {t_quiet} s; \
+         the block stops at {t_stop} s (Δt = {dt})"
     );
     let (c_full, c_rest) = (full.bodies[0].centroid, rest.bodies[0].centroid);
     let settle = mu * mu * g * dt * dt;

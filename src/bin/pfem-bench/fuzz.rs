@@ -708,13 +708,19 @@ fn geometry(scene: &mut Value, rng: &mut Rng) -> String {
                     r.get("max")?.as_array()?.clone(),
                 ))
             });
-            if let Some((lo, hi)) = corners {
-                let f = |v: &Value| {
-                    v.as_float()
-                        .or(v.as_integer().map(|i| i as f64))
-                        .unwrap_or(0.0)
-                };
-                let (x0, y0, x1, y1) = (f(&lo[0]), f(&lo[1]), f(&hi[0]), f(&hi[1]));
+            let corner = |a: &[Value], k: usize| {
+                a.get(k)
+                    .and_then(|v| v.as_float().or(v.as_integer().map(|i| i as f64)))
+            };
+            let corners = corners.and_then(|(lo, hi)| {
+                Some((
+                    corner(&lo, 0)?,
+                    corner(&lo, 1)?,
+                    corner(&hi, 0)?,
+                    corner(&hi, 1)?,
+                ))
+            });
+            if let Some((x0, y0, x1, y1)) = corners {
                 let mut pts = vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]];
                 let order = rng.below(3);
                 match order {
@@ -901,22 +907,33 @@ fn report(args: &Args, out: &Path, cases: &[Case]) -> Result<(), pfem::Error> {
         path: csv_path.clone(),
         source,
     })?;
+    // Each outcome's seconds sorted: the share of its cases (x) that took
+    // at most y seconds.
     let curves: Vec<Curve> = by_outcome
         .keys()
-        .map(|o| Curve {
-            name: o.name().to_string(),
-            points: cases
+        .map(|o| {
+            let mut s: Vec<f64> = cases
                 .iter()
                 .filter(|c| c.outcome == *o)
-                .map(|c| (c.index as f64, c.seconds.max(1e-4)))
-                .collect(),
+                .map(|c| c.seconds.max(1e-4))
+                .collect();
+            s.sort_by(f64::total_cmp);
+            let n = s.len() as f64;
+            Curve {
+                name: format!("{} ({})", o.name(), s.len()),
+                points: s
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &t)| (100.0 * (i as f64 + 1.0) / n, t))
+                    .collect(),
+            }
         })
         .collect();
     let png = out.join("fuzz.png");
     line_chart(
         &png,
-        "Scene fuzzer: seconds per case by outcome",
-        "case",
+        "Scene fuzzer: seconds per case, sorted, by outcome",
+        "share of the outcome's cases (%)",
         "seconds",
         &curves,
         false,
