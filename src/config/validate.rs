@@ -1420,10 +1420,12 @@ fn extreme_numbers(path: &str, v: &toml::Value, found: &mut Vec<(String, f64)>) 
                 extreme_numbers(&format!("{path}[{i}]"), w, found);
             }
         }
-        toml::Value::Float(x) if x.is_finite() && *x != 0.0 => {
-            if !(MIN_MAGNITUDE..=MAX_MAGNITUDE).contains(&x.abs()) {
-                found.push((path.to_string(), *x));
-            }
+        toml::Value::Float(x)
+            if x.is_finite()
+                && *x != 0.0
+                && !(MIN_MAGNITUDE..=MAX_MAGNITUDE).contains(&x.abs()) =>
+        {
+            found.push((path.to_string(), *x));
         }
         _ => {}
     }
