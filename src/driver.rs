@@ -163,8 +163,9 @@ fn start(scene: &Scene, opts: &RunOptions) -> Result<Checkpoint, Error> {
 }
 
 /// The files a run writes, for [`remove_stale_outputs`].
-const OUTPUT_FILES: [&str; 7] = [
+const OUTPUT_FILES: [&str; 8] = [
     "history.csv",
+    "adapt.csv",
     "timings.csv",
     "timings.json",
     "summary.json",
@@ -274,9 +275,32 @@ pub fn run(
         column: column.as_ref(),
         stopped_at_rest: rec.at_rest,
     });
+    if scene.adapt.is_some() {
+        write_adapt_csv(&opts.out.join("adapt.csv"), &rec.acc.adapt)?;
+    }
     write_json_atomic(&opts.out.join("summary.json"), &summary_value(&summary))?;
     write_timings(opts, scene_path, comm, wall, &rec.timings, &per_rank)?;
     Ok(Some(summary))
+}
+
+/// adapt.csv: one row per solve of an adapted step — step, cycle (0: the
+/// cloud the step started with), particles, objective.
+fn write_adapt_csv(path: &Path, rows: &[(usize, usize, usize, f64)]) -> Result<(), Error> {
+    let csv_err = |e: csv::Error| Error::Io {
+        path: path.to_path_buf(),
+        source: std::io::Error::other(e),
+    };
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(["step", "cycle", "particles", "objective"])
+        .map_err(csv_err)?;
+    for (step, cycle, n, obj) in rows {
+        w.serialize((step, cycle, n, obj)).map_err(csv_err)?;
+    }
+    let bytes = w.into_inner().map_err(|e| Error::Io {
+        path: path.to_path_buf(),
+        source: e.into_error(),
+    })?;
+    crate::output::write_bytes_atomic(path, &bytes).map_err(Error::from)
 }
 
 /// The summary as JSON with its keys sorted (the form summary.json has).

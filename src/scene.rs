@@ -37,6 +37,58 @@ pub struct Scene {
     /// What the run may use of the machine (default: measured on it).
     #[serde(default, skip_serializing_if = "Limits::is_unset")]
     pub limits: Limits,
+    /// Resolution that follows the dissipation (quasi-static scenes).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub adapt: Option<Adapt>,
+}
+
+/// Adaptive resolution (`src/step/adapt.rs`): after a step's solve, the
+/// elements carrying the largest `share` of its plastic dissipation get a
+/// particle at the midpoint of each edge longer than `2·h_min`, and the
+/// step is solved again, until the objective changes by less than
+/// `tolerance`, `cycles` re-solves are done, or `max_particles` is reached.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Adapt {
+    /// Finest spacing the refinement may reach (> 0).
+    pub h_min: f64,
+    /// Share of the step's dissipation whose elements are refined (Dörfler
+    /// marking), in (0, 1] (default 0.5).
+    #[serde(default = "default_share")]
+    pub share: f64,
+    /// Most re-solves per adapted step (default 6).
+    #[serde(default = "default_cycles")]
+    pub cycles: u32,
+    /// Relative change of the objective below which a step's cycles stop
+    /// (default 1e-3).
+    #[serde(default = "default_adapt_tolerance")]
+    pub tolerance: f64,
+    /// Adapt every `every` steps (default 1: every step).
+    #[serde(default = "default_every")]
+    pub every: usize,
+    /// Most particles of the run (default 100,000).
+    #[serde(default = "default_max_particles")]
+    pub max_particles: usize,
+}
+
+fn default_share() -> f64 {
+    0.5
+}
+
+fn default_cycles() -> u32 {
+    6
+}
+
+fn default_adapt_tolerance() -> f64 {
+    1e-3
+}
+
+fn default_every() -> usize {
+    1
+}
+
+fn default_max_particles() -> usize {
+    100_000
 }
 
 /// Memory and disk a run may plan to use; a scene needing more is refused

@@ -315,6 +315,9 @@ impl<'a> Checker<'a> {
             || format!("the iteration limit must be in 1 … {MAX_ITER}, got {it}"),
             "use max_iter = 200 (the default; a step takes 15–40 iterations)",
         );
+        if let Some(a) = &s.adapt {
+            self.adapt(s, a);
+        }
         for (key, v) in [
             ("limits.memory_gib", s.limits.memory_gib),
             ("limits.disk_gib", s.limits.disk_gib),
@@ -670,6 +673,68 @@ impl<'a> Checker<'a> {
                 "use a spacing several times smaller than the body's width and height",
             );
         }
+    }
+
+    /// `[adapt]`: a quasi-static scene, a finest spacing below the bodies',
+    /// a share in (0, 1], bounded cycles and particles.
+    fn adapt(&mut self, s: &Scene, a: &super::Adapt) {
+        self.require(
+            s.mode == Mode::QuasiStatic,
+            "adapt",
+            || "adaptive resolution runs in quasi-static scenes only, so far".into(),
+            "set mode = \"quasi-static\", or remove [adapt]",
+        );
+        let coarsest = s.bodies.iter().map(|b| b.spacing).fold(0.0, f64::max);
+        let h = a.h_min;
+        self.require(
+            positive(h) && (coarsest <= 0.0 || h < coarsest),
+            "adapt.h_min",
+            || {
+                format!(
+                    "h_min must be > 0 and below the coarsest body spacing {coarsest:?}, got {h:?}"
+                )
+            },
+            "use an h_min a fraction of the body spacing, e.g. a tenth",
+        );
+        let share = a.share;
+        self.require(
+            share.is_finite() && share > 0.0 && share <= 1.0,
+            "adapt.share",
+            || format!("share is a fraction of the dissipation in (0, 1], got {share:?}"),
+            "use share = 0.5 (the default)",
+        );
+        self.require(
+            (1..=50).contains(&a.cycles),
+            "adapt.cycles",
+            || format!("cycles must be in 1 … 50, got {}", a.cycles),
+            "use cycles = 6 (the default)",
+        );
+        let tol = a.tolerance;
+        self.require(
+            tol.is_finite() && tol > 0.0 && tol <= 0.1,
+            "adapt.tolerance",
+            || format!("tolerance must be in (0, 0.1], got {tol:?}"),
+            "use tolerance = 1e-3 (the default)",
+        );
+        self.require(
+            a.every >= 1,
+            "adapt.every",
+            || "every must be ≥ 1, got 0".into(),
+            "use every = 1 to adapt each step",
+        );
+        let most = self.budget.particles(s.mesh.element);
+        let memory = gib(self.budget.memory);
+        self.require(
+            a.max_particles >= 1 && a.max_particles as f64 <= most,
+            "adapt.max_particles",
+            || {
+                format!(
+                    "max_particles must be in 1 … {most:.0} (what fits in the memory budget of {memory}), got {}",
+                    a.max_particles
+                )
+            },
+            "use fewer particles, or raise limits.memory_gib / --memory-gib",
+        );
     }
 
     /// Deformable bodies may touch (layers) but not overlap: overlapping

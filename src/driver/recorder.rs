@@ -168,6 +168,14 @@ impl<'a> Recorder<'a> {
             acc.failure_angle = self.column.and_then(|c| c.failure_angle(state, res));
         }
         acc.max_kinetic_energy = acc.max_kinetic_energy.max(res.kinetic_energy);
+        let step = state.step + 1;
+        for (k, c) in solved.adapt.iter().enumerate() {
+            acc.adapt.push((step, k, c.particles, c.objective));
+            eprintln!(
+                "adapt: step {step} cycle {k}: {} particles, objective {:.9}, {:.2} s",
+                c.particles, c.objective, c.seconds
+            );
+        }
         acc.retries += solved.retries as u64;
         if solved.pressure.unconverged() {
             acc.pressure_unconverged += 1;

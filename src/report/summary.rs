@@ -43,6 +43,9 @@ pub struct Accumulated {
     /// (`time.stop_at_rest`).
     #[serde(default)]
     pub quiet_steps: usize,
+    /// Every solve of the adapted steps: (step, cycle, particles, objective).
+    #[serde(default)]
+    pub adapt: Vec<(usize, usize, usize, f64)>,
 }
 
 /// The figures of the last solved step.

@@ -14,6 +14,7 @@
 //! the attempt's solver ([`solve::Reuse`]). The data flow and the program's
 //! signs are described in `docs/design.md`.
 
+pub mod adapt;
 pub mod assemble;
 pub mod pressure;
 pub mod recover;
@@ -117,6 +118,9 @@ pub struct Solved {
     /// Wall seconds per phase, every attempt and pass included (output: 0;
     /// the observer times its own).
     pub timings: Timings,
+    /// The solves of an adapted step (`[adapt]`), the first on the cloud
+    /// the step started with; empty for a step that does not adapt.
+    pub adapt: Vec<adapt::Cycle>,
 }
 
 /// Solves one step from `state`: partition → remesh → (assemble → solve →
@@ -163,6 +167,7 @@ pub fn solve_step(ctx: &Context, state: &State) -> Result<Solved, Error> {
         dt: accepted.dt,
         retries: accepted.retries,
         timings: timer.timings(),
+        adapt: Vec::new(),
     })
 }
 
@@ -177,7 +182,16 @@ pub fn step<T>(
     state: &mut State,
     observe: impl FnOnce(&State, &Solved) -> Result<T, Error>,
 ) -> Result<T, Error> {
-    let solved = solve_step(ctx, state)?;
+    let start = std::time::Instant::now();
+    let mut solved = solve_step(ctx, state)?;
+    if let Some(a) = &ctx.scene.adapt {
+        if ctx.scene.mode == crate::config::Mode::QuasiStatic && adapt::adapts(a, state.step + 1) {
+            let first = start.elapsed().as_secs_f64();
+            let (last, cycles) = adapt::cycles(ctx, state, solved, first, a)?;
+            solved = last;
+            solved.adapt = cycles;
+        }
+    }
     let seen = observe(state, &solved)?;
     update(ctx, state, &solved);
     Ok(seen)

@@ -145,3 +145,51 @@ fn stress_point_strain_rates_obey_the_flow_rule() {
         assert!(tight > 0, "{file}: no stress point flows on the cone");
     }
 }
+
+/// Resolution that follows the dissipation (`[adapt]`,
+/// configs/footing_tresca_adaptive.toml): from a uniform cloud with no
+/// hand-placed zones (h = 0.25, N_c +7.2 %), six cycles of refinement at the
+/// elements carrying half of the dissipation reach `N_c = 2 + π` within
+/// 0.1 % (measured +0.08 % on 3,385 particles), each cycle below the one
+/// before, the area of the layer unchanged; the refined cloud and the
+/// answer are the same bytes on 2 parts as on 1.
+#[test]
+fn adaptive_tresca_from_a_uniform_cloud_within_a_tenth_of_a_percent() {
+    let path = Path::new("configs/footing_tresca_adaptive.toml");
+    let scene = Scene::load(path).unwrap();
+    let (n, summary, out) = nc(&scene, "tresca_adaptive");
+    let exact = reference().prandtl.n_c;
+    let err = (n - exact) / exact;
+    println!("adaptive Tresca N_c = {n:.5} (error {:+.3} %)", 100.0 * err);
+    assert!(err.abs() < 1e-3, "N_c = {n}: error {:.3} %", 100.0 * err);
+    let mut csv = csv::Reader::from_path(out.join("adapt.csv")).unwrap();
+    let rows: Vec<(usize, f64)> = csv
+        .records()
+        .map(|r| {
+            let r = r.unwrap();
+            (r[2].parse().unwrap(), r[3].parse().unwrap())
+        })
+        .collect();
+    assert!(rows.len() >= 3, "{rows:?}");
+    let first = rows[0].1 / exact - 1.0;
+    assert!(
+        first > 0.05,
+        "the uniform start is {:.2} % off",
+        100.0 * first
+    );
+    for w in rows.windows(2) {
+        assert!(w[1].0 > w[0].0 && w[1].1 < w[0].1, "{w:?}");
+    }
+    assert_eq!(summary.particles, rows.last().unwrap().0);
+    let area = 6.0 * 2.0;
+    assert!((summary.area_final - area).abs() < 1e-12 * area);
+    let one = fresh_dir("prandtl", "tresca_adaptive_one_part");
+    run_in_process(&scene, &one, 1);
+    for file in ["adapt.csv", "summary.json", "history.csv"] {
+        assert_eq!(
+            std::fs::read(out.join(file)).unwrap(),
+            std::fs::read(one.join(file)).unwrap(),
+            "{file} differs between 2 parts and 1"
+        );
+    }
+}
