@@ -1385,7 +1385,7 @@ fn crossing_edges(v: &[[f64; 2]]) -> Option<(usize, usize)> {
 }
 
 /// Most boundary samples [`penetration`] takes of one shape.
-const MAX_SAMPLES: usize = 400_000;
+const MAX_SAMPLES: usize = 100_000;
 
 /// How deep `rigid` reaches into `soil` (0 when they only touch): the largest
 /// depth of points sampled along either boundary inside the other, every
