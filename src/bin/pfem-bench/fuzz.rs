@@ -1,6 +1,6 @@
 //! `pfem-bench fuzz`: a seeded semantic fuzzer of scenes.
 //!
-//! Each case takes one of the small valid scenes, parses it into a TOML
+//! Each case takes one of the small valid scenes (one of them adaptive), parses it into a TOML
 //! tree and applies one to three mutations drawn from a seeded splitmix64
 //! stream: a number replaced by an edge value (0, −0, ±tiny, ±huge, NaN,
 //! ±inf, a power of ten times the value, its negative), an array grown,
@@ -64,6 +64,7 @@ pub struct Args {
         "tests/scenes/dropped_small.toml",
         "tests/scenes/dyn_sliding_block.toml",
         "tests/scenes/table_footing.toml",
+        "tests/scenes/footing_adaptive_small.toml",
     ])]
     pub scenes: Vec<PathBuf>,
 }
