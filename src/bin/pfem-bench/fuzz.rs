@@ -298,7 +298,13 @@ fn run_case(args: &Args, pfem_bin: &Path, file: &Path, out: &Path) -> Result<Cas
     let seconds = start.elapsed().as_secs_f64();
     let err = reader.join().unwrap_or_default();
     let exit = status.and_then(|s| s.code());
-    let first = err.lines().next().unwrap_or_default().to_string();
+    // The error's own line: a run may print progress (adapt cycles) first.
+    let first = err
+        .lines()
+        .find(|l| l.starts_with("error"))
+        .or_else(|| err.lines().next())
+        .unwrap_or_default()
+        .to_string();
     let file_name = file.display().to_string();
     let outcome = if hung {
         Outcome::Hang
