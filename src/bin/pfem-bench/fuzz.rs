@@ -23,6 +23,7 @@
 //! OUT/fuzz.md, one row per case to OUT/fuzz.csv, and a chart of each
 //! case's seconds to OUT/fuzz.png.
 
+use crate::common::{create_dir, io_err, write_file, write_table};
 use crate::table::Markdown;
 use pfem::output::{line_chart, Curve};
 use std::collections::BTreeMap;
@@ -69,6 +70,8 @@ pub struct Args {
     pub scenes: Vec<PathBuf>,
 }
 
+const IN_MEMORY: &str = "a CSV record writes to memory";
+
 /// How a case ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 enum Outcome {
@@ -110,16 +113,22 @@ impl Outcome {
     }
 }
 
-/// One case's record.
-struct Case {
-    index: u64,
-    base: String,
-    mutations: Vec<String>,
+/// How one `pfem run` ended.
+struct Ended {
     exit: Option<i32>,
     outcome: Outcome,
     seconds: f64,
     peak_kib: u64,
+    /// The error line of stderr (or its first line).
     message: String,
+}
+
+/// One case: which scene, what was done to it, how its run ended.
+struct Case {
+    index: u64,
+    base: String,
+    mutations: Vec<String>,
+    ended: Ended,
 }
 
 /// splitmix64 stream.
@@ -149,28 +158,21 @@ impl Rng {
 /// I/O on the output directory, a base scene that does not parse, a
 /// failure to start `pfem`.
 pub fn run(args: &Args, out: &Path) -> Result<(), pfem::Error> {
-    let io = |path: &Path| {
-        let path = path.to_path_buf();
-        move |source| pfem::Error::Io {
-            path: path.clone(),
-            source,
-        }
-    };
     let pfem_bin = match &args.pfem {
         Some(p) => p.clone(),
         None => std::env::current_exe()
-            .map_err(io(Path::new("pfem-bench")))?
+            .map_err(io_err(Path::new("pfem-bench")))?
             .with_file_name("pfem"),
     };
     let dir = out.join("fuzz");
     let failures = dir.join("failures");
     if failures.exists() {
-        std::fs::remove_dir_all(&failures).map_err(io(&failures))?;
+        std::fs::remove_dir_all(&failures).map_err(io_err(&failures))?;
     }
-    std::fs::create_dir_all(&failures).map_err(io(&failures))?;
+    create_dir(&failures)?;
     let mut bases = Vec::new();
     for p in &args.scenes {
-        let text = std::fs::read_to_string(p).map_err(io(p))?;
+        let text = std::fs::read_to_string(p).map_err(io_err(p))?;
         let table: toml::Table = text.parse().map_err(|e: toml::de::Error| pfem::Error::Io {
             path: p.clone(),
             source: std::io::Error::other(e.to_string()),
@@ -191,26 +193,28 @@ pub fn run(args: &Args, out: &Path) -> Result<(), pfem::Error> {
         cap_steps(&mut scene, args.steps);
         let case_dir = dir.join("case");
         if case_dir.exists() {
-            std::fs::remove_dir_all(&case_dir).map_err(io(&case_dir))?;
+            std::fs::remove_dir_all(&case_dir).map_err(io_err(&case_dir))?;
         }
-        std::fs::create_dir_all(&case_dir).map_err(io(&case_dir))?;
+        create_dir(&case_dir)?;
         let file = case_dir.join(format!("{stem}_{k}.toml"));
         let text = toml::to_string(&scene).unwrap_or_default();
-        std::fs::write(&file, &text).map_err(io(&file))?;
-        let mut case = run_case(args, &pfem_bin, &file, &case_dir.join("out"))?;
-        case.index = k;
-        case.base = stem.clone();
-        case.mutations = mutations;
-        if case.outcome.failed() {
-            let keep = failures.join(file.file_name().unwrap_or_default());
-            std::fs::write(&keep, &text).map_err(io(&keep))?;
+        write_file(&file, &text)?;
+        let ended = run_case(args, &pfem_bin, &file, &case_dir.join("out"))?;
+        if ended.outcome.failed() {
+            write_file(&failures.join(file.file_name().unwrap_or_default()), &text)?;
             eprintln!(
                 "case {k} ({stem}): {} — {}\n  {}",
-                case.outcome.name(),
-                case.mutations.join("; "),
-                case.message
+                ended.outcome.name(),
+                mutations.join("; "),
+                ended.message
             );
         }
+        let case = Case {
+            index: k,
+            base: stem.clone(),
+            mutations,
+            ended,
+        };
         if (k + 1) % 100 == 0 {
             eprintln!("{} cases, {:.0} s", k + 1, started.elapsed().as_secs_f64());
         }
@@ -230,7 +234,7 @@ fn cap_steps(scene: &mut Value, cap: i64) {
 }
 
 /// Runs `pfem run file` and classifies how it ended.
-fn run_case(args: &Args, pfem_bin: &Path, file: &Path, out: &Path) -> Result<Case, pfem::Error> {
+fn run_case(args: &Args, pfem_bin: &Path, file: &Path, out: &Path) -> Result<Ended, pfem::Error> {
     let start = Instant::now();
     let mut child = Command::new(pfem_bin)
         .arg("run")
@@ -340,10 +344,7 @@ fn run_case(args: &Args, pfem_bin: &Path, file: &Path, out: &Path) -> Result<Cas
             _ => Outcome::Abort,
         }
     };
-    Ok(Case {
-        index: 0,
-        base: String::new(),
-        mutations: Vec::new(),
+    Ok(Ended {
         exit,
         outcome,
         seconds,
@@ -384,48 +385,36 @@ fn outputs_finite(out: &Path) -> bool {
     }
 }
 
-/// Paths of every leaf (number, string, bool) of `v`.
-fn leaves(v: &Value, path: &mut Vec<Step>, out: &mut Vec<Vec<Step>>) {
-    match v {
-        Value::Table(t) => {
-            for (k, w) in t {
-                path.push(Step::Key(k.clone()));
-                leaves(w, path, out);
-                path.pop();
-            }
+/// Paths of the values of `v` that `keep` selects, in pre-order (a
+/// table or array before what it holds).
+fn paths(v: &Value, keep: fn(&Value) -> bool) -> Vec<Vec<Step>> {
+    fn walk(v: &Value, keep: fn(&Value) -> bool, path: &mut Vec<Step>, out: &mut Vec<Vec<Step>>) {
+        if keep(v) {
+            out.push(path.clone());
         }
-        Value::Array(a) => {
-            for (i, w) in a.iter().enumerate() {
-                path.push(Step::Index(i));
-                leaves(w, path, out);
-                path.pop();
-            }
+        let children: Vec<(Step, &Value)> = match v {
+            Value::Table(t) => t.iter().map(|(k, w)| (Step::Key(k.clone()), w)).collect(),
+            Value::Array(a) => a
+                .iter()
+                .enumerate()
+                .map(|(i, w)| (Step::Index(i), w))
+                .collect(),
+            _ => Vec::new(),
+        };
+        for (step, w) in children {
+            path.push(step);
+            walk(w, keep, path, out);
+            path.pop();
         }
-        _ => out.push(path.clone()),
     }
+    let mut out = Vec::new();
+    walk(v, keep, &mut Vec::new(), &mut out);
+    out
 }
 
-/// Paths of every table and array of `v` (for structural mutations).
-fn containers(v: &Value, path: &mut Vec<Step>, out: &mut Vec<Vec<Step>>) {
-    match v {
-        Value::Table(t) => {
-            out.push(path.clone());
-            for (k, w) in t {
-                path.push(Step::Key(k.clone()));
-                containers(w, path, out);
-                path.pop();
-            }
-        }
-        Value::Array(a) => {
-            out.push(path.clone());
-            for (i, w) in a.iter().enumerate() {
-                path.push(Step::Index(i));
-                containers(w, path, out);
-                path.pop();
-            }
-        }
-        _ => {}
-    }
+/// A number, string or boolean.
+fn is_leaf(v: &Value) -> bool {
+    !v.is_table() && !v.is_array()
 }
 
 /// One step of a path into a TOML tree.
@@ -476,15 +465,7 @@ fn mutate(scene: &mut Value, rng: &mut Rng) -> String {
 
 /// A number replaced by an edge value.
 fn number(scene: &mut Value, rng: &mut Rng) -> String {
-    let mut all = Vec::new();
-    leaves(scene, &mut Vec::new(), &mut all);
-    let nums: Vec<Vec<Step>> = all
-        .into_iter()
-        .filter(|p| {
-            let mut s = scene.clone();
-            matches!(at(&mut s, p), Some(Value::Float(_) | Value::Integer(_)))
-        })
-        .collect();
+    let nums = paths(scene, |v| v.is_float() || v.is_integer());
     if nums.is_empty() {
         return "no number".into();
     }
@@ -526,15 +507,7 @@ fn number(scene: &mut Value, rng: &mut Rng) -> String {
 
 /// An array grown, shrunk or emptied.
 fn array_length(scene: &mut Value, rng: &mut Rng) -> String {
-    let mut all = Vec::new();
-    containers(scene, &mut Vec::new(), &mut all);
-    let arrays: Vec<Vec<Step>> = all
-        .into_iter()
-        .filter(|p| {
-            let mut s = scene.clone();
-            matches!(at(&mut s, p), Some(Value::Array(_)))
-        })
-        .collect();
+    let arrays = paths(scene, Value::is_array);
     if arrays.is_empty() {
         return "no array".into();
     }
@@ -570,8 +543,7 @@ fn array_length(scene: &mut Value, rng: &mut Rng) -> String {
 
 /// A leaf of another type.
 fn retype(scene: &mut Value, rng: &mut Rng) -> String {
-    let mut all = Vec::new();
-    leaves(scene, &mut Vec::new(), &mut all);
+    let all = paths(scene, is_leaf);
     if all.is_empty() {
         return "no leaf".into();
     }
@@ -592,15 +564,7 @@ fn retype(scene: &mut Value, rng: &mut Rng) -> String {
 
 /// A key removed, added or misspelt.
 fn key(scene: &mut Value, rng: &mut Rng) -> String {
-    let mut all = Vec::new();
-    containers(scene, &mut Vec::new(), &mut all);
-    let tables: Vec<Vec<Step>> = all
-        .into_iter()
-        .filter(|p| {
-            let mut s = scene.clone();
-            matches!(at(&mut s, p), Some(Value::Table(_)))
-        })
-        .collect();
+    let tables = paths(scene, Value::is_table);
     let path = &tables[rng.below(tables.len())];
     let Some(Value::Table(t)) = at(scene, path) else {
         return "gone".into();
@@ -823,25 +787,21 @@ fn enum_string(scene: &mut Value, rng: &mut Rng) -> String {
 
 /// Writes the table, the CSV and the chart.
 fn report(args: &Args, out: &Path, cases: &[Case]) -> Result<(), pfem::Error> {
-    let io = |path: &Path| {
-        let path = path.to_path_buf();
-        move |source| pfem::Error::Io {
-            path: path.clone(),
-            source,
-        }
-    };
     let mut by_outcome: BTreeMap<Outcome, usize> = BTreeMap::new();
     let mut by_exit: BTreeMap<String, usize> = BTreeMap::new();
     for c in cases {
-        *by_outcome.entry(c.outcome).or_default() += 1;
+        *by_outcome.entry(c.ended.outcome).or_default() += 1;
         let e = c
+            .ended
             .exit
             .map_or("signal / killed".to_string(), |e| format!("exit {e}"));
         *by_exit.entry(e).or_default() += 1;
     }
-    let slowest = cases.iter().max_by(|a, b| a.seconds.total_cmp(&b.seconds));
-    let peak = cases.iter().map(|c| c.peak_kib).max().unwrap_or(0);
-    let failed = cases.iter().filter(|c| c.outcome.failed()).count();
+    let slowest = cases
+        .iter()
+        .max_by(|a, b| a.ended.seconds.total_cmp(&b.ended.seconds));
+    let peak = cases.iter().map(|c| c.ended.peak_kib).max().unwrap_or(0);
+    let failed = cases.iter().filter(|c| c.ended.outcome.failed()).count();
     let mut t = Markdown::new(&["outcome", "cases"]);
     for (o, n) in &by_outcome {
         t.row(&[o.name().to_string(), n.to_string()]);
@@ -864,28 +824,20 @@ fn report(args: &Args, out: &Path, cases: &[Case]) -> Result<(), pfem::Error> {
             s.index,
             s.base,
             s.mutations.join("; "),
-            s.seconds,
-            s.outcome.name()
+            s.ended.seconds,
+            s.ended.outcome.name()
         ));
     }
     text.push_str(&format!(
         "peak memory of a case: {:.1} MiB; total {:.0} s\n",
         peak as f64 / 1024.0,
-        cases.iter().map(|c| c.seconds).sum::<f64>()
+        cases.iter().map(|c| c.ended.seconds).sum::<f64>()
     ));
     println!("{text}");
-    std::fs::create_dir_all(out).map_err(io(out))?;
-    let md = out.join("fuzz.md");
-    std::fs::write(&md, &text).map_err(io(&md))?;
+    create_dir(out)?;
+    let md = write_table(out, "fuzz", &text)?;
     let csv_path = out.join("fuzz.csv");
-    let mut w = csv::Writer::from_path(&csv_path).map_err(|e| pfem::Error::Io {
-        path: csv_path.clone(),
-        source: std::io::Error::other(e.to_string()),
-    })?;
-    let csv_err = |e: csv::Error| pfem::Error::Io {
-        path: csv_path.clone(),
-        source: std::io::Error::other(e.to_string()),
-    };
+    let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record([
         "case",
         "base",
@@ -896,24 +848,21 @@ fn report(args: &Args, out: &Path, cases: &[Case]) -> Result<(), pfem::Error> {
         "peak_kib",
         "message",
     ])
-    .map_err(csv_err)?;
+    .expect(IN_MEMORY);
     for c in cases {
         w.write_record([
             c.index.to_string(),
             c.base.clone(),
             c.mutations.join("; "),
-            c.exit.map_or("-".into(), |e| e.to_string()),
-            c.outcome.name().to_string(),
-            format!("{:.4}", c.seconds),
-            c.peak_kib.to_string(),
-            c.message.clone(),
+            c.ended.exit.map_or("-".into(), |e| e.to_string()),
+            c.ended.outcome.name().to_string(),
+            format!("{:.4}", c.ended.seconds),
+            c.ended.peak_kib.to_string(),
+            c.ended.message.clone(),
         ])
-        .map_err(csv_err)?;
+        .expect(IN_MEMORY);
     }
-    w.flush().map_err(|source| pfem::Error::Io {
-        path: csv_path.clone(),
-        source,
-    })?;
+    write_file(&csv_path, w.into_inner().expect(IN_MEMORY))?;
     // Each outcome's seconds sorted: the share of its cases (x) that took
     // at most y seconds.
     let curves: Vec<Curve> = by_outcome
@@ -921,8 +870,8 @@ fn report(args: &Args, out: &Path, cases: &[Case]) -> Result<(), pfem::Error> {
         .map(|o| {
             let mut s: Vec<f64> = cases
                 .iter()
-                .filter(|c| c.outcome == *o)
-                .map(|c| c.seconds.max(1e-4))
+                .filter(|c| c.ended.outcome == *o)
+                .map(|c| c.ended.seconds.max(1e-4))
                 .collect();
             s.sort_by(f64::total_cmp);
             let n = s.len() as f64;
