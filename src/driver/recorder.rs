@@ -169,12 +169,15 @@ impl<'a> Recorder<'a> {
         }
         acc.max_kinetic_energy = acc.max_kinetic_energy.max(res.kinetic_energy);
         let step = state.step + 1;
+        let root = self.ctx.comm.is_root();
         for (k, c) in solved.adapt.iter().enumerate() {
             acc.adapt.push((step, k, c.particles, c.objective));
-            eprintln!(
-                "adapt: step {step} cycle {k}: {} particles, objective {:.9}, {:.2} s",
-                c.particles, c.objective, c.seconds
-            );
+            if root {
+                eprintln!(
+                    "adapt: step {step} cycle {k}: {} particles, objective {:.9}, {:.2} s",
+                    c.particles, c.objective, c.seconds
+                );
+            }
         }
         acc.retries += solved.retries as u64;
         if solved.pressure.unconverged() {

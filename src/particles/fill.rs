@@ -359,12 +359,16 @@ pub fn splitmix64(x: u64) -> u64 {
     z ^ (z >> 31)
 }
 
+/// The direction of particle `id`'s jitter: an angle in [0, 2π) hashed
+/// from its id.
+pub fn jitter_angle(id: ParticleId) -> f64 {
+    (splitmix64(id.0) >> 11) as f64 * (1.0 / (1u64 << 53) as f64) * std::f64::consts::TAU
+}
+
 /// The position of seed `s` after its deterministic jitter of size
-/// `jitter·h` in the direction hashed from `id`.
+/// `jitter·h` in the direction hashed from `id` ([`jitter_angle`]).
 fn jittered(s: Seed, id: ParticleId, h: f64, jitter: f64) -> Point {
-    let angle =
-        (splitmix64(id.0) >> 11) as f64 * (1.0 / (1u64 << 53) as f64) * std::f64::consts::TAU;
-    let (sin, cos) = angle.sin_cos();
+    let (sin, cos) = jitter_angle(id).sin_cos();
     let a = jitter * h;
     let p = s.pos;
     match s.kind {

@@ -29,7 +29,7 @@ pub fn bearing_capacity(
     velocities: &[[f64; 2]],
 ) -> Option<f64> {
     let bi = state.rigid.iter().position(|r| r.name == name)?;
-    let mut r = state.rigid[bi].clone();
+    let r = &state.rigid[bi];
     // Along the first step's motion, the step the forces are of; the last
     // velocity if that was zero (a table starting at rest). A body that
     // never moved has no factor, rather than 0/0.
@@ -42,11 +42,10 @@ pub fn bearing_capacity(
     if s.is_nan() || s <= 0.0 {
         return None;
     }
-    r.velocity = v;
     let f = forces.get(bi)?;
     let force = -(f[0] * v[0] + f[1] * v[1]) / s;
     let material = scene.bodies.first().map(|b| material_of(scene, b))?;
-    Some(force / (material.cohesion * r.width_across_motion())).filter(|x| x.is_finite())
+    Some(force / (material.cohesion * r.width_across(v))).filter(|x| x.is_finite())
 }
 
 /// A deformable body at the end of the run.

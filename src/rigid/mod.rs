@@ -135,8 +135,13 @@ impl Rigid {
 
     /// Width of the body across its direction of motion (for `F/(c·B)`).
     pub fn width_across_motion(&self) -> f64 {
+        self.width_across(self.velocity)
+    }
+
+    /// Width of the body across direction `v` (its bounding box's in x
+    /// when `v` is zero).
+    pub fn width_across(&self, v: [f64; 2]) -> f64 {
         let (lo, hi) = self.shape.bbox();
-        let v = self.velocity;
         let s = v[0].hypot(v[1]);
         if s == 0.0 {
             return hi[0] - lo[0];

@@ -31,7 +31,7 @@
 
 use super::{solve_step, Context, Solved};
 use crate::error::Error;
-use crate::particles::{splitmix64, ParticleId};
+use crate::particles::{jitter_angle, ParticleId};
 use crate::scene::Adapt;
 use crate::state::State;
 use std::collections::BTreeSet;
@@ -102,10 +102,6 @@ pub fn refine(state: &mut State, solved: &Solved, adapt: &Adapt, jitter: f64) ->
     if d.len() != tris.len() {
         return 0;
     }
-    let total: f64 = d.iter().map(|x| x.max(0.0)).sum();
-    if total.is_nan() || total <= 0.0 {
-        return 0;
-    }
     let p = &mut state.particles;
     let refinable = |t: [u64; 3]| {
         [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])]
@@ -113,16 +109,13 @@ pub fn refine(state: &mut State, solved: &Solved, adapt: &Adapt, jitter: f64) ->
             .any(|&(a, b)| len(&p.pos, a, b) >= 2.0 * adapt.h_min)
     };
     // Elements already at h_min cannot take more particles: the share is
-    // of what the others dissipate, or it would stay spent on them.
+    // of what the others dissipate, or it would stay spent on them. With
+    // nothing left to dissipate in, nothing is marked.
     let mut order: Vec<usize> = (0..tris.len())
         .filter(|&e| d[e] > 0.0 && refinable(tris[e]))
         .collect();
     let total: f64 = order.iter().map(|&e| d[e]).sum();
     order.sort_by(|&i, &j| d[j].total_cmp(&d[i]).then(i.cmp(&j)));
-    fn len(pos: &[[f64; 2]], a: u64, b: u64) -> f64 {
-        let (pa, pb) = (pos[a as usize], pos[b as usize]);
-        (pb[0] - pa[0]).hypot(pb[1] - pa[1])
-    }
     let mut edges = BTreeSet::new();
     let mut carried = 0.0;
     for e in order {
@@ -147,14 +140,12 @@ pub fn refine(state: &mut State, solved: &Solved, adapt: &Adapt, jitter: f64) ->
         let yardstick = p.spacing[ia].min(p.spacing[ib]);
         let mid = |u: [f64; 2], v: [f64; 2]| [0.5 * (u[0] + v[0]), 0.5 * (u[1] + v[1])];
         let id = ParticleId(p.len() as u64);
-        let angle =
-            (splitmix64(id.0) >> 11) as f64 * (1.0 / (1u64 << 53) as f64) * std::f64::consts::TAU;
         let m = mid(p.pos[ia], p.pos[ib]);
         let t = [
             (p.pos[ib][0] - p.pos[ia][0]) / l,
             (p.pos[ib][1] - p.pos[ia][1]) / l,
         ];
-        let shift = jitter * h * angle.cos();
+        let shift = jitter * h * jitter_angle(id).cos();
         let pos = [m[0] + shift * t[0], m[1] + shift * t[1]];
         let vel = mid(p.vel[ia], p.vel[ib]);
         let body = p.body[ia];
@@ -169,4 +160,10 @@ pub fn refine(state: &mut State, solved: &Solved, adapt: &Adapt, jitter: f64) ->
         state.mesh.clear();
     }
     added
+}
+
+/// Length of the segment between particles `a` and `b`.
+fn len(pos: &[[f64; 2]], a: u64, b: u64) -> f64 {
+    let (pa, pb) = (pos[a as usize], pos[b as usize]);
+    (pb[0] - pa[0]).hypot(pb[1] - pa[1])
 }
