@@ -148,6 +148,9 @@ struct Checker<'a> {
     file: &'a Path,
     text: &'a str,
     index: KeyIndex,
+    /// The file as a TOML value (empty when `text` does not parse), for the
+    /// checks that compare what the file says with what was parsed.
+    raw: toml::Value,
     errors: Vec<SceneError>,
     budget: Budget,
     /// Estimated particles of the bodies checked so far, and the key of the
@@ -188,6 +191,7 @@ impl<'a> Checker<'a> {
             file,
             text,
             index: KeyIndex::new(text),
+            raw: toml::Value::Table(text.parse::<toml::Table>().unwrap_or_default()),
             errors: Vec::new(),
             budget,
             particles: 0.0,
@@ -465,17 +469,11 @@ impl<'a> Checker<'a> {
     /// and ignores the rest, so the parsed scene, written back, is compared
     /// with the file array by array.
     fn array_lengths(&mut self, s: &Scene) {
-        let (Ok(raw), Ok(parsed)) = (self.text.parse::<toml::Table>(), toml::Table::try_from(s))
-        else {
+        let Ok(parsed) = toml::Table::try_from(s) else {
             return;
         };
         let mut found = Vec::new();
-        compare_arrays(
-            "",
-            &toml::Value::Table(raw),
-            &toml::Value::Table(parsed),
-            &mut found,
-        );
+        compare_arrays("", &self.raw, &toml::Value::Table(parsed), &mut found);
         for (key, wanted, got) in found {
             self.fail(
                 key,
@@ -490,11 +488,8 @@ impl<'a> Checker<'a> {
     /// (c·B, ρ·V²·L², V/Δt…) stay far inside f64, so no input overflows
     /// or underflows the program.
     fn magnitudes(&mut self) {
-        let Ok(raw) = self.text.parse::<toml::Table>() else {
-            return;
-        };
         let mut found = Vec::new();
-        extreme_numbers("", &toml::Value::Table(raw), &mut found);
+        extreme_numbers("", &self.raw, &mut found);
         for (key, x) in found {
             self.fail(
                 key,
