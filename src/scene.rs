@@ -43,7 +43,8 @@ pub struct Scene {
 }
 
 /// Adaptive resolution (`src/step/adapt.rs`): after a step's solve, the
-/// elements carrying the largest `share` of its plastic dissipation get a
+/// elements carrying the largest `share` of its error indicator (the jump
+/// of the dissipation density across their edges) get a
 /// particle at the midpoint of each edge longer than `2·h_min`, and the
 /// step is solved again, until the objective changes by less than
 /// `tolerance`, `cycles` re-solves are done, or `max_particles` is reached.
@@ -52,8 +53,8 @@ pub struct Scene {
 pub struct Adapt {
     /// Finest spacing the refinement may reach (> 0).
     pub h_min: f64,
-    /// Share of the step's dissipation whose elements are refined (Dörfler
-    /// marking), in (0, 1] (default 0.5).
+    /// Share of the step's error indicator whose elements are refined
+    /// (Dörfler marking), in (0, 1] (default 0.3).
     #[serde(default = "default_share")]
     pub share: f64,
     /// Most re-solves per adapted step (default 6).
@@ -72,7 +73,7 @@ pub struct Adapt {
 }
 
 fn default_share() -> f64 {
-    0.5
+    0.3
 }
 
 fn default_cycles() -> u32 {

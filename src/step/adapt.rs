@@ -1,19 +1,25 @@
 //! Resolution that follows the dissipation (`[adapt]`, quasi-static).
 //!
-//! After a step's solve the elements are ranked by their plastic
-//! dissipation `D_e` (the power the mechanism spends in them), and the
-//! fewest that together carry `share` of the total are marked (Dörfler
-//! marking: with `D_e` as the indicator, resolution goes where the
-//! mechanism spends its work, the fan and the shear bands of a footing,
-//! and nowhere else). Every edge of a marked element longer than
-//! `2·h_min` gets a particle at its midpoint; the step is solved again on
-//! the new cloud, until the objective changes by less than `tolerance`
+//! After a step's solve each element gets an error indicator `η_e`, the
+//! jump of the plastic dissipation density across its edges weighted by
+//! its size ([`indicator`]), and the fewest elements that together carry
+//! `share` of the total are marked (Dörfler marking): resolution goes to
+//! the borders of the plastic zones and the singular points of the
+//! mechanism — the fan and the shear bands of a footing — and nowhere
+//! else. Every edge of a marked element longer than `2·h_min` gets a
+//! particle at its midpoint, and so does every boundary edge that a new
+//! particle encroaches on ([`guard_boundary`]); the step is solved again
+//! on the new cloud, until the objective changes by less than `tolerance`
 //! (relative), `cycles` re-solves are done, or `max_particles` is reached.
+//! The stop reads one change: a cycle whose value happens to land near the
+//! last one ends the step early (on the Tresca footing with `share = 0.2`
+//! the cycles stopped at +1.4 %), so a scene states a share that refines
+//! enough per cycle (docs/design.md §11).
 //!
 //! A new particle takes the mean of its edge's ends — velocity, lagged
 //! mean stress, plastic strain — and the body of the lower id; its nominal
-//! spacing, the alpha-shape yardstick, is half the edge length (at least
-//! `h_min`). The ends keep theirs: lowering them would shrink the yardstick
+//! spacing, the alpha-shape yardstick, is the smaller of the ends'. The
+//! ends keep theirs: lowering them would shrink the yardstick
 //! of the coarse triangles next to the refined ones, which the alpha test
 //! then removes (the footing's N_c fell from 5.5 to 1.4 in eight cycles as
 //! holes opened round the fan). A
@@ -31,10 +37,12 @@
 
 use super::{solve_step, Context, Solved};
 use crate::error::Error;
+use crate::particles::Particles;
 use crate::particles::{jitter_angle, ParticleId};
 use crate::scene::Adapt;
 use crate::state::State;
-use std::collections::BTreeSet;
+use kiddo::{ImmutableKdTree, SquaredEuclidean};
+use std::collections::{BTreeMap, BTreeSet};
 use std::time::Instant;
 
 /// One solve of an adapted step.
@@ -94,8 +102,10 @@ pub fn cycles(
 }
 
 /// Adds a particle at the midpoint of every edge longer than `2·h_min` of
-/// the elements carrying `adapt.share` of `solved`'s dissipation, up to
-/// `adapt.max_particles`; returns how many it added.
+/// the elements carrying `adapt.share` of `solved`'s [`indicator`], up to
+/// `adapt.max_particles`, and at the midpoints of the boundary edges the
+/// new particles encroach on ([`guard_boundary`], not counted against the
+/// budget: at most a few per boundary edge); returns how many it added.
 pub fn refine(state: &mut State, solved: &Solved, adapt: &Adapt, jitter: f64) -> usize {
     let tris = &solved.mesh.triangles;
     let d = &solved.fields.dissipation;
@@ -111,6 +121,7 @@ pub fn refine(state: &mut State, solved: &Solved, adapt: &Adapt, jitter: f64) ->
     // Elements already at h_min cannot take more particles: the share is
     // of what the others dissipate, or it would stay spent on them. With
     // nothing left to dissipate in, nothing is marked.
+    let d = &indicator(&p.pos, tris, d);
     let mut order: Vec<usize> = (0..tris.len())
         .filter(|&e| d[e] > 0.0 && refinable(tris[e]))
         .collect();
@@ -132,29 +143,14 @@ pub fn refine(state: &mut State, solved: &Solved, adapt: &Adapt, jitter: f64) ->
         }
     }
     let room = adapt.max_particles.saturating_sub(p.len());
-    let mut added = 0;
+    let first = p.len();
+    let mut mids = BTreeMap::new();
     for (a, b) in edges.into_iter().take(room) {
-        let (ia, ib) = (a as usize, b as usize);
-        let l = len(&p.pos, a, b);
-        let h = (0.5 * l).max(adapt.h_min);
-        let yardstick = p.spacing[ia].min(p.spacing[ib]);
-        let mid = |u: [f64; 2], v: [f64; 2]| [0.5 * (u[0] + v[0]), 0.5 * (u[1] + v[1])];
-        let id = ParticleId(p.len() as u64);
-        let m = mid(p.pos[ia], p.pos[ib]);
-        let t = [
-            (p.pos[ib][0] - p.pos[ia][0]) / l,
-            (p.pos[ib][1] - p.pos[ia][1]) / l,
-        ];
-        let shift = jitter * h * jitter_angle(id).cos();
-        let pos = [m[0] + shift * t[0], m[1] + shift * t[1]];
-        let vel = mid(p.vel[ia], p.vel[ib]);
-        let body = p.body[ia];
-        p.push(id, pos, vel, body, yardstick);
-        let k = p.len() - 1;
-        p.mean_stress[k] = 0.5 * (p.mean_stress[ia] + p.mean_stress[ib]);
-        p.plastic_strain[k] = 0.5 * (p.plastic_strain[ia] + p.plastic_strain[ib]);
-        added += 1;
+        mids.insert((a, b), split(p, a, b, adapt.h_min, jitter));
     }
+    let marked = mids.len();
+    let guards = guard_boundary(p, tris, &mut mids, first, adapt.h_min, jitter);
+    let added = marked + guards;
     if added > 0 {
         // The last step's triangles (alpha-shape memory) name the old cloud.
         state.mesh.clear();
@@ -162,8 +158,235 @@ pub fn refine(state: &mut State, solved: &Solved, adapt: &Adapt, jitter: f64) ->
     added
 }
 
+/// Splits, at its midpoint, every boundary edge of `tris` (an edge of one
+/// triangle) that a particle added since `first` encroaches on — lies
+/// strictly inside the circle on that edge as diameter — and again the
+/// halves, until none is encroached (Ruppert's rule for boundary
+/// segments); `mids` holds the edges split so far and their midpoints.
+/// Returns how many particles it added.
+///
+/// Without it an interior midpoint near the surface leaves a flat
+/// boundary triangle, its apex close to a long surface edge, whose
+/// circumradius fails the alpha test: the triangle is dropped and a notch
+/// opens in the domain (on the Tresca footing with `share = 0.3` the area
+/// fell by 1.7e-3 under the footing's corner and N_c by 22 %). A triangle
+/// on an unencroached edge has its apex angle at most 90°, and the
+/// particles already round it keep its circumcircle small. The midpoints
+/// added here lie on their straight edges: the domain is unchanged. Edges
+/// shorter than `h_min` are not split.
+fn guard_boundary(
+    p: &mut Particles,
+    tris: &[[u64; 3]],
+    mids: &mut BTreeMap<(u64, u64), u64>,
+    first: usize,
+    h_min: f64,
+    jitter: f64,
+) -> usize {
+    let mut count: BTreeMap<(u64, u64), u32> = BTreeMap::new();
+    for t in tris {
+        for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+            *count.entry((a.min(b), a.max(b))).or_default() += 1;
+        }
+    }
+    let mut segments: Vec<(u64, u64)> = count
+        .into_iter()
+        .filter_map(|(e, c)| (c == 1).then_some(e))
+        .collect();
+    let interior: Vec<usize> = (first..p.len()).collect();
+    if interior.is_empty() {
+        return 0;
+    }
+    let pts: Vec<[f64; 2]> = interior.iter().map(|&i| p.pos[i]).collect();
+    let tree: ImmutableKdTree<f64, 2> =
+        ImmutableKdTree::new_from_slice(&pts).expect("adapt: kd-tree of the new particles");
+    let mut added = 0;
+    while !segments.is_empty() {
+        // Segments split already (marked, or in the last round) give way
+        // to their halves.
+        let mut open = Vec::with_capacity(segments.len());
+        let mut stack = segments;
+        while let Some((a, b)) = stack.pop() {
+            match mids.get(&(a, b)) {
+                Some(&m) => {
+                    stack.push((a.min(m), a.max(m)));
+                    stack.push((m.min(b), m.max(b)));
+                }
+                None => open.push((a, b)),
+            }
+        }
+        open.sort_unstable();
+        let encroached: Vec<(u64, u64)> = open
+            .into_iter()
+            .filter(|&(a, b)| {
+                let (pa, pb) = (p.pos[a as usize], p.pos[b as usize]);
+                let l = len(&p.pos, a, b);
+                let c = [0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1])];
+                l >= h_min
+                    && tree
+                        .query(&c)
+                        .within::<SquaredEuclidean<f64>>(0.25 * l * l)
+                        .execute()
+                        .iter()
+                        .any(|nn| {
+                            let q = pts[nn.item as usize];
+                            let (u, v) =
+                                ([pa[0] - q[0], pa[1] - q[1]], [pb[0] - q[0], pb[1] - q[1]]);
+                            u[0] * v[0] + u[1] * v[1] < -1e-12 * l * l
+                        })
+            })
+            .collect();
+        for &(a, b) in &encroached {
+            mids.insert((a, b), split(p, a, b, h_min, jitter));
+            added += 1;
+        }
+        segments = encroached;
+    }
+    added
+}
+
+/// Adds a particle on the segment between particles `a` and `b`: at its
+/// midpoint moved along it by up to `jitter·h` (`h` half its length, at
+/// least `h_min`), with the mean of their velocity, lagged mean stress and
+/// plastic strain, the body of `a`, and the smaller of their spacings as
+/// its yardstick. Returns its id.
+fn split(p: &mut Particles, a: u64, b: u64, h_min: f64, jitter: f64) -> u64 {
+    let (ia, ib) = (a as usize, b as usize);
+    let l = len(&p.pos, a, b);
+    let h = (0.5 * l).max(h_min);
+    let yardstick = p.spacing[ia].min(p.spacing[ib]);
+    let mid = |u: [f64; 2], v: [f64; 2]| [0.5 * (u[0] + v[0]), 0.5 * (u[1] + v[1])];
+    let id = ParticleId(p.len() as u64);
+    let m = mid(p.pos[ia], p.pos[ib]);
+    let t = [
+        (p.pos[ib][0] - p.pos[ia][0]) / l,
+        (p.pos[ib][1] - p.pos[ia][1]) / l,
+    ];
+    let shift = jitter * h * jitter_angle(id).cos();
+    let pos = [m[0] + shift * t[0], m[1] + shift * t[1]];
+    let vel = mid(p.vel[ia], p.vel[ib]);
+    let body = p.body[ia];
+    p.push(id, pos, vel, body, yardstick);
+    let k = p.len() - 1;
+    p.mean_stress[k] = 0.5 * (p.mean_stress[ia] + p.mean_stress[ib]);
+    p.plastic_strain[k] = 0.5 * (p.plastic_strain[ia] + p.plastic_strain[ib]);
+    id.0
+}
+
 /// Length of the segment between particles `a` and `b`.
 fn len(pos: &[[f64; 2]], a: u64, b: u64) -> f64 {
     let (pa, pb) = (pos[a as usize], pos[b as usize]);
     (pb[0] - pa[0]).hypot(pb[1] - pa[1])
+}
+
+/// The error indicator of each element of `tris`: the jump of the plastic
+/// dissipation density `d = D_e/A_e` across its edges,
+/// `η_e = √A_e · Σ_f ½·|d_e − d_f|·L_ef` over the elements `f` that share
+/// an edge of length `L_ef` with `e` (boundary edges add nothing).
+///
+/// It is zero inside a uniformly deforming zone and inside rigid blocks,
+/// and large along the borders of the plastic zones (the velocity
+/// discontinuities of a rigid-plastic mechanism, which a continuous field
+/// can only smear over an element) and round the singular points (a
+/// footing's corners, the fan's centre). `√A_e` weights it by the
+/// element's size, like `h_e` in a residual estimator, so that refined
+/// elements fall back in the ranking. On the Tresca footing
+/// (configs/footing_tresca_adaptive.toml, h_min = 0.0005, share 0.5) the
+/// jump reaches +0.125 % with 1,490 particles and +0.048 % with 2,736;
+/// `D_e` itself as the indicator +0.16 % with 1,992 and +0.077 % with
+/// 3,799 (BENCHMARKS.md "Adaptive resolution").
+pub fn indicator(pos: &[[f64; 2]], tris: &[[u64; 3]], dissipation: &[f64]) -> Vec<f64> {
+    let area = |t: [u64; 3]| {
+        let (a, b, c) = (pos[t[0] as usize], pos[t[1] as usize], pos[t[2] as usize]);
+        0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])).abs()
+    };
+    let areas: Vec<f64> = tris.iter().map(|&t| area(t)).collect();
+    let density: Vec<f64> = dissipation.iter().zip(&areas).map(|(d, a)| d / a).collect();
+    let mut sides: BTreeMap<(u64, u64), Vec<usize>> = BTreeMap::new();
+    for (e, t) in tris.iter().enumerate() {
+        for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+            sides.entry((a.min(b), a.max(b))).or_default().push(e);
+        }
+    }
+    let mut eta = vec![0.0; tris.len()];
+    for (&(a, b), es) in &sides {
+        if let [e, f] = es[..] {
+            let jump = 0.5 * (density[e] - density[f]).abs() * len(pos, a, b);
+            eta[e] += jump;
+            eta[f] += jump;
+        }
+    }
+    for (x, a) in eta.iter_mut().zip(&areas) {
+        *x *= a.sqrt();
+    }
+    eta
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The unit square as two triangles, counter-clockwise.
+    fn square() -> (Vec<[f64; 2]>, Vec<[u64; 3]>) {
+        let pos = vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+        (pos, vec![[0, 1, 2], [0, 2, 3]])
+    }
+
+    #[test]
+    fn indicator_is_zero_for_uniform_density_and_the_weighted_jump_otherwise() {
+        let (pos, tris) = square();
+        assert_eq!(indicator(&pos, &tris, &[0.5, 0.5]), vec![0.0, 0.0]);
+        // Densities 2 and 0.5 (areas 1/2): jump 1.5 across the diagonal √2,
+        // half of it to each side, weighted by √(1/2).
+        let eta = indicator(&pos, &tris, &[1.0, 0.25]);
+        let want = 0.5 * 1.5 * 2f64.sqrt() * 0.5f64.sqrt();
+        for x in eta {
+            assert!((x - want).abs() < 1e-15 * want, "{x} vs {want}");
+        }
+    }
+
+    fn particles(pos: &[[f64; 2]]) -> Particles {
+        let mut p = Particles::new();
+        for (i, &x) in pos.iter().enumerate() {
+            p.push(ParticleId(i as u64), x, [0.0; 2], 0, 1.0);
+        }
+        p
+    }
+
+    #[test]
+    fn a_new_particle_near_the_boundary_splits_the_edge_it_encroaches_on() {
+        let (mut pos, tris) = square();
+        // Inside the circle on the bottom edge as diameter, outside those
+        // on its halves.
+        pos.push([0.5, 0.1]);
+        let mut p = particles(&pos);
+        let mut mids = BTreeMap::new();
+        assert_eq!(guard_boundary(&mut p, &tris, &mut mids, 4, 1e-3, 0.0), 1);
+        assert_eq!(p.pos[5], [0.5, 0.0]);
+        assert_eq!(mids.get(&(0, 1)), Some(&5));
+        // Far from every boundary edge: nothing to split.
+        let (mut pos, tris) = square();
+        pos.push([0.5, 0.5]);
+        let mut p = particles(&pos);
+        assert_eq!(
+            guard_boundary(&mut p, &tris, &mut BTreeMap::new(), 4, 1e-3, 0.0),
+            0
+        );
+        assert_eq!(p.len(), 5);
+    }
+
+    #[test]
+    fn splitting_repeats_on_the_halves_until_none_is_encroached() {
+        let (mut pos, tris) = square();
+        // 0.05 above the bottom edge at x = 0.3: inside the circles on
+        // [0, 1], [0, 0.5], [0.25, 0.5] and [0.25, 0.375] (centre 0.3125,
+        // radius 0.0625, distance 0.052), outside those on the halves of
+        // the last (radius 0.031, distances 0.053 and 0.066).
+        pos.push([0.3, 0.05]);
+        let mut p = particles(&pos);
+        let mut mids = BTreeMap::new();
+        let added = guard_boundary(&mut p, &tris, &mut mids, 4, 1e-3, 0.0);
+        assert_eq!(added, 4, "{:?}", &p.pos[5..]);
+        let want = [[0.5, 0.0], [0.25, 0.0], [0.375, 0.0], [0.3125, 0.0]];
+        assert_eq!(&p.pos[5..], &want);
+    }
 }

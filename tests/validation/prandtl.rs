@@ -5,6 +5,8 @@
 //! - Tresca: `N_c = 2 + π`, tolerance 1 % (configs/footing_tresca.toml);
 //! - Mohr–Coulomb φ = 30°: the tabulated exact `N_c = 30.14`, tolerance 2 %
 //!   (configs/footing_mc30.toml);
+//! - from uniform clouds with `[adapt]`: Tresca within 0.1 %, Mohr–Coulomb
+//!   φ = 30° within 0.3 %;
 //! - and two properties of the solution that hold at any resolution: the
 //!   pressure iteration with ψ = φ is the associated solution, and every
 //!   stress point's strain rate obeys the flow rule.
@@ -83,6 +85,29 @@ fn prandtl_reissner_mc30_within_two_percent() {
     );
 }
 
+/// Mohr–Coulomb φ = 30° from a uniform cloud with `[adapt]`
+/// (configs/footing_mc30_adaptive.toml, h = 0.5, no hand-placed zones):
+/// within 0.3 % of the tabulated exact N_c (measured −0.29 % on 4,805
+/// particles after 10 cycles, against −0.76 % for the hand-graded cloud),
+/// the area of the layer unchanged.
+#[test]
+fn adaptive_mc30_from_a_uniform_cloud_within_three_tenths_of_a_percent() {
+    let mut scene = Scene::load(Path::new("configs/footing_mc30_adaptive.toml")).unwrap();
+    scene.output.vtk = false;
+    let (n, summary, _) = nc(&scene, "mc30_adaptive");
+    let table = &reference().prandtl_reissner;
+    let exact = table.n_c(scene.materials[0].friction_angle);
+    let err = (n - exact) / exact;
+    println!(
+        "adaptive MC φ=30° N_c = {n:.4} (exact {exact:.4}, error {:+.3} %, {} particles)",
+        100.0 * err,
+        summary.particles
+    );
+    assert!(err.abs() < 3e-3, "N_c = {n}: error {:.3} %", 100.0 * err);
+    let area = 14.0 * 4.0;
+    assert!((summary.area_final - area).abs() < 1e-12 * area);
+}
+
 /// The pressure iteration with ψ = φ flows by the φ-cone itself (the
 /// ψ-cone through each lagged yield point is the yield cone): it must give
 /// the associated N_c, and the pressure iteration must settle.
@@ -148,11 +173,15 @@ fn stress_point_strain_rates_obey_the_flow_rule() {
 
 /// Resolution that follows the dissipation (`[adapt]`,
 /// configs/footing_tresca_adaptive.toml): from a uniform cloud with no
-/// hand-placed zones (h = 0.25, N_c +7.2 %), six cycles of refinement at the
-/// elements carrying half of the dissipation reach `N_c = 2 + π` within
-/// 0.1 % (measured +0.08 % on 3,385 particles), each cycle below the one
-/// before, the area of the layer unchanged; the refined cloud and the
-/// answer are the same bytes on 2 parts as on 1.
+/// hand-placed zones (h = 0.25, N_c +7.2 %), cycles of refinement where
+/// the dissipation density jumps reach `N_c = 2 + π` within 0.1 %
+/// (measured −0.006 % on 1,465 particles after 8 cycles), the error at
+/// least 50 times below the uniform start's, the particles growing every
+/// cycle, the area of the layer unchanged (no boundary triangle lost to
+/// the alpha test next to a refined one); the refined cloud and the answer
+/// are the same bytes on 2 parts as on 1. The cycles' values need not fall
+/// monotonically: a Delaunay cloud with more particles is not a refinement
+/// of the last mesh, so its space of velocities does not contain the old one.
 #[test]
 fn adaptive_tresca_from_a_uniform_cloud_within_a_tenth_of_a_percent() {
     let path = Path::new("configs/footing_tresca_adaptive.toml");
@@ -177,8 +206,9 @@ fn adaptive_tresca_from_a_uniform_cloud_within_a_tenth_of_a_percent() {
         "the uniform start is {:.2} % off",
         100.0 * first
     );
+    assert!(err.abs() < first / 50.0, "{rows:?}");
     for w in rows.windows(2) {
-        assert!(w[1].0 > w[0].0 && w[1].1 < w[0].1, "{w:?}");
+        assert!(w[1].0 > w[0].0, "{w:?}");
     }
     assert_eq!(summary.particles, rows.last().unwrap().0);
     let area = 6.0 * 2.0;

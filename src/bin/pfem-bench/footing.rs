@@ -9,9 +9,10 @@ use std::path::{Path, PathBuf};
 /// Tresca strip footing: N_c error against wall time.
 ///
 /// Error of the Tresca footing's N_c against 2 + π versus wall time, for T3
-/// and T6 elements on uniform and graded clouds at several resolutions.
-/// Prints the table; writes OUT/footing_tresca.csv and
-/// OUT/footing_tresca.png.
+/// and T6 elements on uniform and graded clouds at several resolutions,
+/// and for T6 from a uniform cloud with `[adapt]` stopped after 0, 1, …
+/// cycles (the whole run's wall time, all its cycles). Prints the table;
+/// writes OUT/footing_tresca.csv and OUT/footing_tresca.png.
 #[derive(clap::Args)]
 pub struct Args {
     /// Base scene.
@@ -21,16 +22,40 @@ pub struct Args {
     /// h_fine = 0.01.
     #[arg(long)]
     full: bool,
+    /// Adaptive scene, run with 0 … `--cycles` cycles and no tolerance stop.
+    #[arg(long, default_value = "configs/footing_tresca_adaptive.toml")]
+    adaptive: PathBuf,
+    /// Most adaptive cycles.
+    #[arg(long, default_value_t = 9)]
+    cycles: u32,
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum Cloud {
+    Uniform,
+    Graded,
+    /// Adapted for this many cycles.
+    Adaptive(u32),
+}
+
+impl Cloud {
+    fn name(self) -> &'static str {
+        match self {
+            Cloud::Uniform => "uniform",
+            Cloud::Graded => "graded",
+            Cloud::Adaptive(_) => "adaptive",
+        }
+    }
 }
 
 struct Case {
     element: ElementKind,
-    graded: bool,
+    cloud: Cloud,
     spacing: f64,
     fine: f64,
 }
 
-fn cases(full: bool) -> Vec<Case> {
+fn cases(full: bool, cycles: u32) -> Vec<Case> {
     let mut cases = Vec::new();
     for element in [ElementKind::T3, ElementKind::T6] {
         let uniform: &[f64] = if full {
@@ -41,7 +66,7 @@ fn cases(full: bool) -> Vec<Case> {
         for &h in uniform {
             cases.push(Case {
                 element,
-                graded: false,
+                cloud: Cloud::Uniform,
                 spacing: h,
                 fine: h,
             });
@@ -54,19 +79,28 @@ fn cases(full: bool) -> Vec<Case> {
         for &(h, f) in graded {
             cases.push(Case {
                 element,
-                graded: true,
+                cloud: Cloud::Graded,
                 spacing: h,
                 fine: f,
             });
         }
+    }
+    for k in 0..=cycles {
+        cases.push(Case {
+            element: ElementKind::T6,
+            cloud: Cloud::Adaptive(k),
+            spacing: f64::NAN,
+            fine: f64::NAN,
+        });
     }
     cases
 }
 
 pub fn run(args: &Args, out: &Path) -> Result<(), pfem::Error> {
     let base = Scene::load(&args.scene)?;
+    let adaptive = Scene::load(&args.adaptive)?;
     let exact = 2.0 + std::f64::consts::PI;
-    let cases = cases(args.full);
+    let cases = cases(args.full, args.cycles);
     create_dir(out)?;
     let mut table = Markdown::new(&[
         "element",
@@ -97,21 +131,18 @@ pub fn run(args: &Args, out: &Path) -> Result<(), pfem::Error> {
     .expect(IN_MEMORY);
     let mut series: Vec<Curve> = Vec::new();
     for c in &cases {
-        let mut s = base.clone();
-        s.mesh.element = c.element;
-        s.output.vtk = false;
-        s.bodies[0].spacing = c.spacing;
-        if c.graded {
-            for z in &mut s.bodies[0].refine {
-                z.spacing = c.fine;
+        let (s, path) = case_scene(c, &base, &args.scene, &adaptive, &args.adaptive);
+        let (result, wall) = run_scene(out, &s, path);
+        let (h, fine) = match c.cloud {
+            Cloud::Adaptive(k) => {
+                let h = s.bodies[0].spacing.to_string();
+                let a = s.adapt.as_ref().map_or(f64::NAN, |a| a.h_min);
+                (h, format!("{a} ({k} cycles)"))
             }
-        } else {
-            s.bodies[0].refine = Vec::<Refinement>::new();
-        }
-        let (result, wall) = run_scene(out, &s, &args.scene);
+            _ => (c.spacing.to_string(), c.fine.to_string()),
+        };
         let el = format!("{:?}", c.element);
-        let cloud = if c.graded { "graded" } else { "uniform" };
-        let (h, fine) = (c.spacing.to_string(), c.fine.to_string());
+        let cloud = c.cloud.name();
         match result {
             Ok(sum) => {
                 let nc = sum.bearing_capacity_factor();
@@ -206,6 +237,37 @@ pub fn run(args: &Args, out: &Path) -> Result<(), pfem::Error> {
     )?;
     println!("wrote {} and {}", csv_path.display(), png.display());
     Ok(())
+}
+
+/// The scene of case `c` and the file it stands for.
+fn case_scene<'a>(
+    c: &Case,
+    base: &Scene,
+    base_path: &'a Path,
+    adaptive: &Scene,
+    adaptive_path: &'a Path,
+) -> (Scene, &'a Path) {
+    if let Cloud::Adaptive(k) = c.cloud {
+        let mut s = adaptive.clone();
+        s.output.vtk = false;
+        if let Some(a) = s.adapt.as_mut() {
+            a.cycles = k;
+            a.tolerance = 0.0;
+        }
+        return (s, adaptive_path);
+    }
+    let mut s = base.clone();
+    s.mesh.element = c.element;
+    s.output.vtk = false;
+    s.bodies[0].spacing = c.spacing;
+    if c.cloud == Cloud::Graded {
+        for z in &mut s.bodies[0].refine {
+            z.spacing = c.fine;
+        }
+    } else {
+        s.bodies[0].refine = Vec::<Refinement>::new();
+    }
+    (s, base_path)
 }
 
 /// The CSV is built in memory and written once all runs are done.
