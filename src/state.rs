@@ -28,6 +28,11 @@ pub struct State {
     /// no retry ([`crate::step::retry`]).
     #[serde(default)]
     pub next_dt: f64,
+    /// The indicator level, as a share of the step's dissipation, down to
+    /// which the first adapted step refined; later adapted steps refine
+    /// every element above it ([`crate::step::adapt`]; 0 before).
+    #[serde(default)]
+    pub adapt_level: f64,
 }
 
 impl State {
@@ -45,6 +50,7 @@ impl State {
             step: 0,
             mesh: Vec::new(),
             next_dt: 0.0,
+            adapt_level: 0.0,
         }
     }
 }

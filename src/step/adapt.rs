@@ -1,4 +1,4 @@
-//! Resolution that follows the dissipation (`[adapt]`, quasi-static).
+//! Resolution that follows the mechanism (`[adapt]`, quasi-static).
 //!
 //! After a step's solve each element gets an error indicator `η_e`, the
 //! jump of the plastic dissipation density across its edges weighted by
@@ -32,8 +32,21 @@
 //! moves its boundary particles), so that midpoints of a lattice do not
 //! fall co-circular while boundary midpoints stay on the boundary.
 //!
-//! Particles are only added: a mechanism that moves (a footing pushed
-//! on) leaves its refined trail behind.
+//! The first adapted step marks by share; it also records the level its
+//! last marking cut at, as a share of the step's dissipation
+//! (`State::adapt_level`). Later adapted steps mark every element above
+//! that level instead: a share would refine something at every step, so a
+//! penetration run's cloud grew without bound (Tresca footing to 0.6·B,
+//! every 5 steps: 815 → 4,683 particles), while a level refines only where
+//! the mechanism has moved to an unresolved place.
+//!
+//! Every cycle also removes what the mechanism has left ([`coarsen`]):
+//! interior particles in quiet elements (the 1 % of the indicator carried
+//! by the smallest) whose cloud is finer than their nominal spacing, one of
+//! any two neighbours at a time. Quiet elements are never marked, so
+//! refining and coarsening touch different particles. Removal renumbers
+//! the particles (ids are indices), so an id names the same particle only
+//! between adapted steps.
 
 use super::{solve_step, Context, Solved};
 use crate::error::Error;
@@ -80,11 +93,34 @@ pub fn cycles(
         objective: solved.fields.objective,
         seconds: first_seconds,
     }];
+    let mut learned = 0.0;
     for _ in 0..adapt.cycles {
-        let added = refine(state, &solved, adapt, ctx.scene.mesh.jitter);
-        if added == 0 {
+        let tris = &solved.mesh.triangles;
+        if solved.fields.dissipation.len() != tris.len() {
             break;
         }
+        let eta = indicator(&state.particles.pos, tris, &solved.fields.dissipation);
+        let total: f64 = solved.fields.dissipation.iter().sum();
+        let level = (state.adapt_level > 0.0).then_some(state.adapt_level * total);
+        let (added, cut) = refine(
+            &mut state.particles,
+            tris,
+            &eta,
+            level,
+            adapt,
+            ctx.scene.mesh.jitter,
+        );
+        if level.is_none() && cut > 0.0 && total > 0.0 {
+            learned = cut / total;
+        }
+        // Quiet elements are never marked: refining and coarsening touch
+        // different particles.
+        let removed = coarsen(&mut state.particles, tris, &eta);
+        if added + removed == 0 {
+            break;
+        }
+        // The last step's triangles (alpha-shape memory) name the old cloud.
+        state.mesh.clear();
         let start = Instant::now();
         let next = solve_step(ctx, state)?;
         let (before, after) = (solved.fields.objective, next.fields.objective);
@@ -98,21 +134,25 @@ pub fn cycles(
             break;
         }
     }
+    if state.adapt_level == 0.0 {
+        state.adapt_level = learned;
+    }
     Ok((solved, cycles))
 }
 
 /// Adds a particle at the midpoint of every edge longer than `2·h_min` of
-/// the elements carrying `adapt.share` of `solved`'s [`indicator`], up to
+/// the elements of `tris` carrying `adapt.share` of the indicator `eta`, up to
 /// `adapt.max_particles`, and at the midpoints of the boundary edges the
 /// new particles encroach on ([`guard_boundary`], not counted against the
 /// budget: at most a few per boundary edge); returns how many it added.
-pub fn refine(state: &mut State, solved: &Solved, adapt: &Adapt, jitter: f64) -> usize {
-    let tris = &solved.mesh.triangles;
-    let d = &solved.fields.dissipation;
-    if d.len() != tris.len() {
-        return 0;
-    }
-    let p = &mut state.particles;
+pub fn refine(
+    p: &mut Particles,
+    tris: &[[u64; 3]],
+    eta: &[f64],
+    level: Option<f64>,
+    adapt: &Adapt,
+    jitter: f64,
+) -> (usize, f64) {
     let refinable = |t: [u64; 3]| {
         [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])]
             .iter()
@@ -121,7 +161,7 @@ pub fn refine(state: &mut State, solved: &Solved, adapt: &Adapt, jitter: f64) ->
     // Elements already at h_min cannot take more particles: the share is
     // of what the others dissipate, or it would stay spent on them. With
     // nothing left to dissipate in, nothing is marked.
-    let d = &indicator(&p.pos, tris, d);
+    let d = eta;
     let mut order: Vec<usize> = (0..tris.len())
         .filter(|&e| d[e] > 0.0 && refinable(tris[e]))
         .collect();
@@ -129,11 +169,17 @@ pub fn refine(state: &mut State, solved: &Solved, adapt: &Adapt, jitter: f64) ->
     order.sort_by(|&i, &j| d[j].total_cmp(&d[i]).then(i.cmp(&j)));
     let mut edges = BTreeSet::new();
     let mut carried = 0.0;
+    let mut cut = 0.0;
     for e in order {
-        if carried >= adapt.share * total {
+        let done = match level {
+            Some(l) => d[e] < l,
+            None => carried >= adapt.share * total,
+        };
+        if done {
             break;
         }
         carried += d[e];
+        cut = d[e];
         let t = tris[e];
         for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
             let (a, b) = (a.min(b), a.max(b));
@@ -150,12 +196,101 @@ pub fn refine(state: &mut State, solved: &Solved, adapt: &Adapt, jitter: f64) ->
     }
     let marked = mids.len();
     let guards = guard_boundary(p, tris, &mut mids, first, adapt.h_min, jitter);
-    let added = marked + guards;
-    if added > 0 {
-        // The last step's triangles (alpha-shape memory) name the old cloud.
-        state.mesh.clear();
+    (marked + guards, cut)
+}
+
+/// The elements with the largest indicator that together carry this share
+/// of it are active; the others — together at most 1 % of the indicator:
+/// rigid blocks, zones the mechanism has left — are quiet.
+pub const ACTIVE_SHARE: f64 = 0.99;
+
+/// A removable particle's edges are all shorter than this share of its
+/// nominal spacing: the cloud round it is finer than the one the scene
+/// asked for, and the triangles that fill its place stay within the
+/// alpha test's reach.
+pub const OVER_RESOLVED: f64 = 0.75;
+
+/// Removes the particles the mechanism no longer needs and renumbers the
+/// rest; returns how many it removed. A particle of `tris` (the mesh the
+/// indicator `eta` was computed on, whose ids are the first particles')
+/// goes when it is interior (on no boundary edge), every element round it
+/// is quiet (outside the [`ACTIVE_SHARE`] of the indicator), and every edge from it is shorter than
+/// `OVER_RESOLVED` times its nominal spacing; of two neighbours only the
+/// newer goes in one call (newest first), so the cloud thins by at most
+/// one particle in a neighbourhood at a time and no hole opens. Boundary
+/// and contact particles stay, so the domain and its area are kept.
+///
+/// The survivors keep their order; ids are renumbered to the new indices
+/// (ids are indices throughout pfem), so a particle's id can change at an
+/// adapted step. What a removed particle carried — its plastic strain,
+/// lagged mean stress — goes with it: it lies in a rigid or quiet zone,
+/// where neither changes.
+pub fn coarsen(p: &mut Particles, tris: &[[u64; 3]], eta: &[f64]) -> usize {
+    if tris.is_empty() || eta.len() != tris.len() {
+        return 0;
     }
-    added
+    let mut order: Vec<usize> = (0..eta.len()).collect();
+    order.sort_by(|&i, &j| eta[j].total_cmp(&eta[i]).then(i.cmp(&j)));
+    let total: f64 = eta.iter().sum();
+    let mut active = vec![false; eta.len()];
+    let mut carried = 0.0;
+    for e in order {
+        if carried >= ACTIVE_SHARE * total {
+            break;
+        }
+        carried += eta[e];
+        active[e] = true;
+    }
+    let n = p.len();
+    let mut quiet = vec![true; n];
+    let mut meshed = vec![false; n];
+    let mut sides: BTreeMap<(u64, u64), u32> = BTreeMap::new();
+    for (t, &a) in tris.iter().zip(&active) {
+        for &v in t {
+            meshed[v as usize] = true;
+            quiet[v as usize] &= !a;
+        }
+        for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+            *sides.entry((a.min(b), a.max(b))).or_default() += 1;
+        }
+    }
+    let mut removable: Vec<bool> = (0..n).map(|i| meshed[i] && quiet[i]).collect();
+    let mut neighbours: Vec<Vec<u64>> = vec![Vec::new(); n];
+    for (&(a, b), &c) in &sides {
+        let (ia, ib) = (a as usize, b as usize);
+        if c == 1 {
+            removable[ia] = false;
+            removable[ib] = false;
+        }
+        let l = len(&p.pos, a, b);
+        removable[ia] &= l < OVER_RESOLVED * p.spacing[ia];
+        removable[ib] &= l < OVER_RESOLVED * p.spacing[ib];
+        neighbours[ia].push(b);
+        neighbours[ib].push(a);
+    }
+    let mut keep = vec![true; p.len()];
+    let mut kept_for_neighbour = vec![false; n];
+    for i in (0..n).rev() {
+        if removable[i] && !kept_for_neighbour[i] {
+            keep[i] = false;
+            for &j in &neighbours[i] {
+                kept_for_neighbour[j as usize] = true;
+            }
+        }
+    }
+    let removed = keep.iter().filter(|&&k| !k).count();
+    if removed > 0 {
+        let old = std::mem::take(p);
+        *p = Particles::with_capacity(old.len() - removed);
+        for i in (0..old.len()).filter(|&i| keep[i]) {
+            let id = ParticleId(p.len() as u64);
+            p.push(id, old.pos[i], old.vel[i], old.body[i], old.spacing[i]);
+            let k = p.len() - 1;
+            p.mean_stress[k] = old.mean_stress[i];
+            p.plastic_strain[k] = old.plastic_strain[i];
+        }
+    }
+    removed
 }
 
 /// Splits, at its midpoint, every boundary edge of `tris` (an edge of one
@@ -388,5 +523,80 @@ mod tests {
         assert_eq!(added, 4, "{:?}", &p.pos[5..]);
         let want = [[0.5, 0.0], [0.25, 0.0], [0.375, 0.0], [0.3125, 0.0]];
         assert_eq!(&p.pos[5..], &want);
+    }
+
+    /// A 9 × 9 lattice of spacing 0.25 on [0, 2]², two triangles a cell,
+    /// every particle's nominal spacing `h`.
+    fn lattice(h: f64) -> (Particles, Vec<[u64; 3]>) {
+        let mut pos = Vec::new();
+        for j in 0..9 {
+            for i in 0..9 {
+                pos.push([0.25 * i as f64, 0.25 * j as f64]);
+            }
+        }
+        let mut p = particles(&pos);
+        p.spacing.iter_mut().for_each(|s| *s = h);
+        let mut tris = Vec::new();
+        for j in 0..8u64 {
+            for i in 0..8u64 {
+                let a = 9 * j + i;
+                tris.push([a, a + 1, a + 10]);
+                tris.push([a, a + 10, a + 9]);
+            }
+        }
+        (p, tris)
+    }
+
+    #[test]
+    fn coarsening_thins_quiet_over_resolved_interior_particles_only() {
+        let (mut p, tris) = lattice(1.0);
+        let before = p.pos.clone();
+        // The elements left of x = 0.5 are active, the rest quiet.
+        let eta: Vec<f64> = tris
+            .iter()
+            .map(|t| {
+                if before[t[0] as usize][0] < 0.5 {
+                    1.0
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let removed = coarsen(&mut p, &tris, &eta);
+        assert!(removed > 0);
+        assert_eq!(p.len(), 81 - removed);
+        assert!(p.id.iter().enumerate().all(|(k, id)| id.0 == k as u64));
+        let gone: Vec<[f64; 2]> = before
+            .iter()
+            .filter(|x| !p.pos.contains(x))
+            .copied()
+            .collect();
+        assert_eq!(gone.len(), removed);
+        for g in &gone {
+            // Interior, and no element round it active (x ≥ 0.75).
+            assert!(
+                g[0] >= 0.75 && g[0] < 2.0 && g[1] > 0.0 && g[1] < 2.0,
+                "{g:?}"
+            );
+        }
+        // No two removed particles were neighbours (edges of the lattice
+        // and its diagonals).
+        for a in &gone {
+            for b in &gone {
+                let (dx, dy) = ((a[0] - b[0]).abs(), (a[1] - b[1]).abs());
+                assert!(a == b || dx > 0.3 || dy > 0.3, "{a:?} and {b:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn coarsening_keeps_a_cloud_at_its_nominal_spacing() {
+        let (mut p, tris) = lattice(0.25);
+        let eta = vec![0.0; tris.len() - 1]
+            .into_iter()
+            .chain([1.0])
+            .collect::<Vec<_>>();
+        assert_eq!(coarsen(&mut p, &tris, &eta), 0);
+        assert_eq!(p.len(), 81);
     }
 }

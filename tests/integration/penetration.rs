@@ -349,3 +349,37 @@ fn free_body_out_of_contact_follows_newton() {
         x = [x[0] + dt * v[0], x[1] + dt * v[1]];
     }
 }
+
+/// A footing pushed 0.2·B from a uniform cloud with `[adapt]` every second
+/// step (tests/scenes/footing_penetration_adaptive_small.toml): some cycle
+/// removes particles (the zones the mechanism left), the area changes by
+/// at most 0.5 %, and the run — its refined and coarsened clouds, adapt.csv
+/// and history.csv — is the same bytes on 2 parts as on 1.
+#[test]
+fn adaptive_penetration_coarsens_behind_the_mechanism_and_keeps_its_area() {
+    let scene = "tests/scenes/footing_penetration_adaptive_small.toml";
+    let one = run(scene, "adaptive1", 1);
+    let two = run(scene, "adaptive2", 2);
+    for file in ["adapt.csv", "history.csv", "summary.json"] {
+        assert_eq!(
+            std::fs::read(one.join(file)).unwrap(),
+            std::fs::read(two.join(file)).unwrap(),
+            "{file} differs between 2 parts and 1"
+        );
+    }
+    let mut csv = csv::Reader::from_path(one.join("adapt.csv")).unwrap();
+    let particles: Vec<usize> = csv
+        .records()
+        .map(|r| r.unwrap()[2].parse().unwrap())
+        .collect();
+    assert!(
+        particles.windows(2).any(|w| w[1] < w[0]),
+        "no cycle removed particles: {particles:?}"
+    );
+    let h = read_history(&one.join("history.csv"));
+    let (first, last) = (h.records[0].area, h.records.last().unwrap().area);
+    assert!(
+        (last - first).abs() <= 5e-3 * first,
+        "area {first} → {last}"
+    );
+}

@@ -87,8 +87,8 @@ fn prandtl_reissner_mc30_within_two_percent() {
 
 /// Mohr–Coulomb φ = 30° from a uniform cloud with `[adapt]`
 /// (configs/footing_mc30_adaptive.toml, h = 0.5, no hand-placed zones):
-/// within 0.3 % of the tabulated exact N_c (measured −0.29 % on 4,805
-/// particles after 10 cycles, against −0.76 % for the hand-graded cloud),
+/// within 0.3 % of the tabulated exact N_c (measured −0.18 % on 7,066
+/// particles after 11 cycles, against −0.76 % for the hand-graded cloud),
 /// the area of the layer unchanged.
 #[test]
 fn adaptive_mc30_from_a_uniform_cloud_within_three_tenths_of_a_percent() {
@@ -175,7 +175,7 @@ fn stress_point_strain_rates_obey_the_flow_rule() {
 /// configs/footing_tresca_adaptive.toml): from a uniform cloud with no
 /// hand-placed zones (h = 0.25, N_c +7.2 %), cycles of refinement where
 /// the dissipation density jumps reach `N_c = 2 + π` within 0.1 %
-/// (measured −0.006 % on 1,465 particles after 8 cycles), the error at
+/// (measured −0.05 % on 1,432 particles after 8 cycles), the error at
 /// least 50 times below the uniform start's, the particles growing every
 /// cycle, the area of the layer unchanged (no boundary triangle lost to
 /// the alpha test next to a refined one); the refined cloud and the answer

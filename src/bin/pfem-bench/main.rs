@@ -5,6 +5,7 @@
 
 // Errors are the cold path (see the library crate).
 
+mod adaptive_penetration;
 mod aspect;
 mod column;
 mod common;
@@ -38,6 +39,7 @@ struct Cli {
 #[derive(Subcommand)]
 enum Bench {
     Footing(footing::Args),
+    AdaptivePenetration(adaptive_penetration::Args),
     Solvers(solvers::Args),
     Column(column::Args),
     FailurePlane(failure_plane::Args),
@@ -53,6 +55,7 @@ fn main() -> std::process::ExitCode {
     let out = &cli.out;
     let result = match &cli.bench {
         Bench::Footing(args) => footing::run(args, out),
+        Bench::AdaptivePenetration(args) => adaptive_penetration::run(args, out),
         Bench::Solvers(args) => solvers::run(args, out),
         Bench::Column(args) => column::run(args, out),
         Bench::FailurePlane(args) => failure_plane::run(args, out),

@@ -188,6 +188,24 @@ impl History {
             .count()
     }
 
+    /// `(−d_y, F_y)` of rigid body `name` at each step: how far down it
+    /// had moved at the step's start, and the vertical force on it.
+    pub fn push_curve(&self, name: &str) -> Option<Vec<(f64, f64)>> {
+        let b = self.0.body(name)?;
+        Some(
+            self.0
+                .records
+                .iter()
+                .map(|r| (-r.bodies[b].displacement[1], r.bodies[b].force[1]))
+                .collect(),
+        )
+    }
+
+    /// Particles of each step.
+    pub fn particles(&self) -> Vec<usize> {
+        self.0.records.iter().map(|r| r.particles).collect()
+    }
+
     /// Kinetic energy at the end of each step.
     pub fn kinetic_energy(&self) -> Vec<f64> {
         self.0.records.iter().map(|r| r.kinetic_energy).collect()
