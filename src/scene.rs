@@ -37,16 +37,18 @@ pub struct Scene {
     /// What the run may use of the machine (default: measured on it).
     #[serde(default, skip_serializing_if = "Limits::is_unset")]
     pub limits: Limits,
-    /// Resolution that follows the dissipation (quasi-static scenes).
+    /// Resolution that follows the mechanism (quasi-static scenes).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub adapt: Option<Adapt>,
 }
 
-/// Adaptive resolution (`src/step/adapt.rs`): after a step's solve, the
-/// elements carrying the largest `share` of its error indicator (the jump
-/// of the dissipation density across their edges) get a
-/// particle at the midpoint of each edge longer than `2·h_min`, and the
-/// step is solved again, until the objective changes by less than
+/// Adaptive resolution (`src/step/adapt.rs`, docs/design.md §11): after a
+/// step's solve, the elements carrying the largest `share` of its error
+/// indicator (the jump of the dissipation density across their edges) —
+/// on later adapted steps, every element above the level the first one
+/// cut at — get a particle at the midpoint of each edge longer than
+/// `2·h_min`, interior particles of quiet, over-resolved zones are removed,
+/// and the step is solved again, until the objective changes by less than
 /// `tolerance`, `cycles` re-solves are done, or `max_particles` is reached.
 #[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]

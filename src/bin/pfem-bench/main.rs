@@ -7,6 +7,7 @@
 
 mod adaptive_penetration;
 mod aspect;
+mod atlas;
 mod column;
 mod common;
 mod failure_plane;
@@ -39,6 +40,7 @@ struct Cli {
 #[derive(Subcommand)]
 enum Bench {
     Footing(footing::Args),
+    Atlas(atlas::Args),
     AdaptivePenetration(adaptive_penetration::Args),
     Solvers(solvers::Args),
     Column(column::Args),
@@ -55,6 +57,7 @@ fn main() -> std::process::ExitCode {
     let out = &cli.out;
     let result = match &cli.bench {
         Bench::Footing(args) => footing::run(args, out),
+        Bench::Atlas(args) => atlas::run(args, out),
         Bench::AdaptivePenetration(args) => adaptive_penetration::run(args, out),
         Bench::Solvers(args) => solvers::run(args, out),
         Bench::Column(args) => column::run(args, out),

@@ -71,6 +71,26 @@ impl Summary {
         self.0.bearing_capacity_factor.unwrap_or(f64::NAN)
     }
 
+    /// F/(c·B) of the penetrating body at the last step (NaN without a
+    /// `report.penetration`).
+    pub fn final_factor(&self) -> f64 {
+        self.0
+            .penetration
+            .as_ref()
+            .and_then(|p| p.final_factor)
+            .unwrap_or(f64::NAN)
+    }
+
+    /// How deep the penetrating body ends (NaN without a
+    /// `report.penetration`).
+    pub fn final_depth(&self) -> f64 {
+        self.0
+            .penetration
+            .as_ref()
+            .and_then(|p| p.final_depth)
+            .unwrap_or(f64::NAN)
+    }
+
     /// Mesh area at the first step.
     pub fn area_initial(&self) -> f64 {
         self.0.area_initial.unwrap_or(f64::NAN)
@@ -204,6 +224,16 @@ impl History {
     /// Particles of each step.
     pub fn particles(&self) -> Vec<usize> {
         self.0.records.iter().map(|r| r.particles).collect()
+    }
+
+    /// The largest energy residual (relative to the step's terms) of any
+    /// step.
+    pub fn max_energy_residual(&self) -> f64 {
+        self.0
+            .records
+            .iter()
+            .map(|r| r.energy.residual.abs())
+            .fold(0.0, f64::max)
     }
 
     /// Kinetic energy at the end of each step.

@@ -1,0 +1,554 @@
+//! `pfem-bench atlas`.
+
+use crate::common::{create_dir, run_scene, runs_dir, write_file, write_table};
+use crate::records::{History, Summary};
+use crate::table::Markdown;
+use pfem::config::{ElementKind, Interface, Model, NonAssociated, Scene, Shape};
+use pfem::output::{line_chart, Curve};
+use std::path::{Path, PathBuf};
+
+/// Where the method fails: a stability atlas.
+///
+/// Sweeps, each a small grid of runs of small scenes, and for every run
+/// whether it finished or failed (and with which error), its Δt retries,
+/// area drift, worst energy residual, its answer against a reference, and
+/// its wall time:
+///
+/// * `dt` — the time step from the accuracy-limited value to 100× it at a
+///   fixed end time: column a = 0.5 to rest (runout), a footing pushed
+///   0.3·B (force at the end), a cylinder dropped on clay (embedment at
+///   rest); the reference is the smallest Δt's answer;
+/// * `alpha` — the alpha-shape parameter from 1.05 to 2.5 (footing N_c,
+///   column runout);
+/// * `disorder` — lattice jitter 0 … 0.3·h (footing, column);
+/// * `element` — T3 against T6 on Tresca, Mohr–Coulomb ψ = φ and ψ = 0;
+/// * `interface` — a footing smooth, rough and Coulomb μ = 0.1 … 1 (on
+///   weightless soil all give the same N_c);
+/// * `deformation` — tall columns, a = 2 and 4 (6 with `--full`).
+///
+/// Prints the table; writes OUT/atlas.md, OUT/atlas.csv and per sweep
+/// OUT/atlas_SWEEP.png (answer against the swept value, one curve per
+/// scene) and OUT/atlas_SWEEP_drift.png (area drift).
+#[derive(clap::Args)]
+pub struct Args {
+    /// Sweeps to run (comma-separated; default all): dt, alpha, disorder,
+    /// element, interface, deformation.
+    #[arg(long, value_delimiter = ',')]
+    only: Vec<String>,
+    /// Add the largest cases (a = 6 column).
+    #[arg(long)]
+    full: bool,
+}
+
+/// What a run's answer is read from.
+#[derive(Clone, Copy)]
+enum Answer {
+    /// The footing's bearing-capacity factor (first step).
+    BearingFactor,
+    /// The column's (L∞ − L0)/L0.
+    Runout,
+    /// F/(c·B) of the penetrating body at the last step.
+    FinalFactor,
+    /// How deep the penetrating body ends.
+    FinalDepth,
+}
+
+impl Answer {
+    fn name(self) -> &'static str {
+        match self {
+            Answer::BearingFactor => "N_c",
+            Answer::Runout => "(L∞−L0)/L0",
+            Answer::FinalFactor => "F/(c·B) at the end",
+            Answer::FinalDepth => "final depth",
+        }
+    }
+
+    fn read(self, s: &Summary) -> f64 {
+        match self {
+            Answer::BearingFactor => s.bearing_capacity_factor(),
+            Answer::Runout => s.column().normalised_runout(),
+            Answer::FinalFactor => s.final_factor(),
+            Answer::FinalDepth => s.final_depth(),
+        }
+    }
+}
+
+/// Where a case's reference value comes from.
+#[derive(Clone, Copy)]
+enum Reference {
+    /// A published or exact value.
+    Value(f64),
+    /// Lube et al.'s runout for the column's aspect ratio (from the run).
+    Lube,
+    /// The answer of the sweep's first case of the same scene.
+    First,
+    /// None (no exact value).
+    None,
+}
+
+struct Case {
+    sweep: &'static str,
+    scene_label: String,
+    /// The swept value, as printed and as plotted.
+    value: String,
+    x: f64,
+    scene: Scene,
+    path: PathBuf,
+    answer: Answer,
+    reference: Reference,
+}
+
+/// One run's outcome.
+struct Outcome {
+    error: Option<String>,
+    steps: usize,
+    retries: u64,
+    at_rest: bool,
+    area_drift: f64,
+    energy_residual: f64,
+    answer: f64,
+    reference: f64,
+    wall: f64,
+}
+
+const FOOTING: &str = "configs/footing_tresca.toml";
+const FOOTING_MC: &str = "configs/footing_mc30.toml";
+const COLUMN: &str = "tests/scenes/column_tiny_psi0.toml";
+const PUSHED: &str = "tests/scenes/footing_penetration_small.toml";
+const DROPPED: &str = "tests/scenes/dropped_small.toml";
+
+fn load(path: &str) -> Result<(Scene, PathBuf), pfem::Error> {
+    let p = PathBuf::from(path);
+    let mut s = Scene::load(&p)?;
+    s.output.vtk = false;
+    s.output.checkpoint_every = 0;
+    Ok((s, p))
+}
+
+/// The column run to rest (1e-6 of the kinetic-energy scale, as the
+/// validated column) within `end` seconds at `dt`.
+fn column_at(base: &Scene, dt: f64, end: f64) -> Scene {
+    let mut s = base.clone();
+    s.time.dt = dt;
+    s.time.steps = (end / dt).round().max(1.0) as usize;
+    s.time.stop_at_rest = Some(1e-6);
+    s.output.every = s.time.steps;
+    s
+}
+
+/// The column of `base` made `a` times as tall as it is wide, on a floor
+/// long enough for its runout.
+fn tall_column(base: &Scene, a: f64) -> Scene {
+    let mut s = column_at(base, base.time.dt, 3.0);
+    if let Shape::Rectangle { min, max } = &mut s.bodies[0].shape {
+        max[1] = min[1] + a * (max[0] - min[0]);
+    }
+    for r in &mut s.rigid_bodies {
+        if let Shape::Rectangle { max, .. } = &mut r.shape {
+            if r.name == "wall" {
+                max[1] = 1.2 * (a * 0.2 + 0.1);
+            } else {
+                max[0] = 0.2 * (2.0 + 2.5 * a);
+            }
+        }
+    }
+    s
+}
+
+fn cases(full: bool, only: &[String]) -> Result<Vec<Case>, pfem::Error> {
+    let wanted = |s: &str| only.is_empty() || only.iter().any(|o| o == s);
+    let (footing, footing_path) = load(FOOTING)?;
+    let (mc, mc_path) = load(FOOTING_MC)?;
+    let (column, column_path) = load(COLUMN)?;
+    let (pushed, pushed_path) = load(PUSHED)?;
+    let (dropped, dropped_path) = load(DROPPED)?;
+    let exact_tresca = 2.0 + std::f64::consts::PI;
+    let exact_mc30 = 30.139628;
+    let mut out = Vec::new();
+    let mut add = |sweep: &'static str,
+                   scene_label: &str,
+                   value: String,
+                   x: f64,
+                   scene: Scene,
+                   path: &Path,
+                   answer: Answer,
+                   reference: Reference| {
+        out.push(Case {
+            sweep,
+            scene_label: scene_label.to_string(),
+            value,
+            x,
+            scene,
+            path: path.to_path_buf(),
+            answer,
+            reference,
+        });
+    };
+    if wanted("dt") {
+        // The column's accuracy-limited Δt: 1 ms (a particle crosses a
+        // tenth of its spacing per step at the front's speed, 2 m/s).
+        for k in [1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0] {
+            let dt = 1e-3 * k;
+            add(
+                "dt",
+                "column a = 0.5",
+                format!("{k}× ({dt} s)"),
+                k,
+                column_at(&column, dt, 1.0),
+                &column_path,
+                Answer::Runout,
+                Reference::First,
+            );
+        }
+        // The footing pushed 0.3·B: Δt·V = 0.01·B is the validated step.
+        for k in [1.0, 2.0, 3.0, 5.0, 10.0, 30.0] {
+            let mut s = pushed.clone();
+            s.time.dt = 0.01 * k;
+            s.time.steps = (30.0 / k).round() as usize;
+            add(
+                "dt",
+                "footing pushed 0.3·B",
+                format!("{k}× ({} s)", s.time.dt),
+                k,
+                s,
+                &pushed_path,
+                Answer::FinalFactor,
+                Reference::First,
+            );
+        }
+        // The dropped cylinder, 0.8 s: its scene's Δt is 10 ms.
+        for k in [0.25, 0.5, 1.0, 2.0, 5.0, 10.0] {
+            let mut s = dropped.clone();
+            s.time.dt = 0.01 * k;
+            s.time.steps = (80.0 / k).round() as usize;
+            add(
+                "dt",
+                "dropped cylinder",
+                format!("{k}× ({} s)", s.time.dt),
+                k / 0.25,
+                s,
+                &dropped_path,
+                Answer::FinalDepth,
+                Reference::First,
+            );
+        }
+    }
+    if wanted("alpha") {
+        for alpha in [1.05, 1.2, 1.3, 1.6, 2.0, 2.5] {
+            let mut s = footing.clone();
+            s.mesh.alpha = alpha;
+            add(
+                "alpha",
+                "Tresca footing",
+                alpha.to_string(),
+                alpha,
+                s,
+                &footing_path,
+                Answer::BearingFactor,
+                Reference::Value(exact_tresca),
+            );
+            let mut s = column_at(&column, column.time.dt, 1.0);
+            s.mesh.alpha = alpha;
+            add(
+                "alpha",
+                "column a = 0.5",
+                alpha.to_string(),
+                alpha,
+                s,
+                &column_path,
+                Answer::Runout,
+                Reference::Lube,
+            );
+        }
+    }
+    if wanted("disorder") {
+        for jitter in [0.0, 0.1, 0.2, 0.3] {
+            let mut s = footing.clone();
+            s.mesh.jitter = jitter;
+            add(
+                "disorder",
+                "Tresca footing",
+                format!("{jitter}·h"),
+                jitter,
+                s,
+                &footing_path,
+                Answer::BearingFactor,
+                Reference::Value(exact_tresca),
+            );
+            let mut s = column_at(&column, column.time.dt, 1.0);
+            s.mesh.jitter = jitter;
+            add(
+                "disorder",
+                "column a = 0.5",
+                format!("{jitter}·h"),
+                jitter,
+                s,
+                &column_path,
+                Answer::Runout,
+                Reference::Lube,
+            );
+        }
+    }
+    if wanted("element") {
+        for (k, element) in [ElementKind::T3, ElementKind::T6].into_iter().enumerate() {
+            let x = k as f64;
+            let name = format!("{element:?}");
+            let mut s = footing.clone();
+            s.mesh.element = element;
+            add(
+                "element",
+                "Tresca footing",
+                name.clone(),
+                x,
+                s,
+                &footing_path,
+                Answer::BearingFactor,
+                Reference::Value(exact_tresca),
+            );
+            let mut s = mc.clone();
+            s.mesh.element = element;
+            add(
+                "element",
+                "MC 30° footing, ψ = φ",
+                name.clone(),
+                x,
+                s,
+                &mc_path,
+                Answer::BearingFactor,
+                Reference::Value(exact_mc30),
+            );
+            let mut s = mc.clone();
+            s.mesh.element = element;
+            let m = &mut s.materials[0];
+            m.model = Model::MohrCoulomb;
+            m.dilation_angle = Some(0.0);
+            m.nonassociated = NonAssociated::PressureIteration;
+            add(
+                "element",
+                "MC 30° footing, ψ = 0",
+                name,
+                x,
+                s,
+                &mc_path,
+                Answer::BearingFactor,
+                Reference::None,
+            );
+        }
+    }
+    if wanted("interface") {
+        let interfaces = [
+            ("smooth", 0.0, Interface::Smooth),
+            ("μ = 0.1", 0.1, Interface::Friction(0.1)),
+            ("μ = 0.3", 0.3, Interface::Friction(0.3)),
+            ("μ = 0.5", 0.5, Interface::Friction(0.5)),
+            ("μ = 1", 1.0, Interface::Friction(1.0)),
+            ("rough", 2.0, Interface::Rough),
+        ];
+        for (label, x, interface) in interfaces {
+            for (scene, path, name, exact) in [
+                (&footing, &footing_path, "Tresca footing", exact_tresca),
+                (&mc, &mc_path, "MC 30° footing, ψ = φ", exact_mc30),
+            ] {
+                let mut s = scene.clone();
+                s.rigid_bodies[0].interface = interface;
+                add(
+                    "interface",
+                    name,
+                    label.to_string(),
+                    x,
+                    s,
+                    path,
+                    Answer::BearingFactor,
+                    Reference::Value(exact),
+                );
+            }
+        }
+    }
+    if wanted("deformation") {
+        let aspects: &[f64] = if full { &[2.0, 4.0, 6.0] } else { &[2.0, 4.0] };
+        for &a in aspects {
+            add(
+                "deformation",
+                "tall column",
+                format!("a = {a}"),
+                a,
+                tall_column(&column, a),
+                &column_path,
+                Answer::Runout,
+                Reference::Lube,
+            );
+        }
+    }
+    Ok(out)
+}
+
+fn run_case(out: &Path, c: &Case, first: Option<f64>) -> Outcome {
+    let (result, wall) = run_scene(out, &c.scene, &c.path);
+    let history = History::read(&runs_dir(out)).ok();
+    let (retries, steps, energy_residual) = history.as_ref().map_or((0, 0, f64::NAN), |h| {
+        (h.retries(), h.steps(), h.max_energy_residual())
+    });
+    match result {
+        Ok(s) => {
+            let answer = c.answer.read(&s);
+            let reference = match c.reference {
+                Reference::Value(v) => v,
+                Reference::Lube => s.column().lube_normalised_runout(),
+                Reference::First => first.unwrap_or(answer),
+                Reference::None => f64::NAN,
+            };
+            Outcome {
+                error: None,
+                steps: s.steps(),
+                retries,
+                at_rest: s.stopped_at_rest(),
+                area_drift: s.area_change(),
+                energy_residual,
+                answer,
+                reference,
+                wall,
+            }
+        }
+        Err(e) => Outcome {
+            error: Some(e.to_string().replace(['\n', '|'], " ")),
+            steps,
+            retries,
+            at_rest: false,
+            area_drift: f64::NAN,
+            energy_residual,
+            answer: f64::NAN,
+            reference: f64::NAN,
+            wall,
+        },
+    }
+}
+
+pub fn run(args: &Args, out: &Path) -> Result<(), pfem::Error> {
+    create_dir(out)?;
+    let cases = cases(args.full, &args.only)?;
+    let header = [
+        "sweep",
+        "scene",
+        "value",
+        "outcome",
+        "steps",
+        "retries",
+        "at rest",
+        "area drift %",
+        "energy residual",
+        "answer",
+        "reference",
+        "vs reference %",
+        "wall s",
+    ];
+    let mut table = Markdown::new(&header);
+    let mut csv = csv::Writer::from_writer(Vec::new());
+    csv.write_record(header).expect(IN_MEMORY);
+    let mut outcomes: Vec<Outcome> = Vec::new();
+    for (k, c) in cases.iter().enumerate() {
+        // The first finished run of the same sweep and scene.
+        let first = cases[..k]
+            .iter()
+            .zip(&outcomes)
+            .find(|(d, o)| {
+                d.sweep == c.sweep && d.scene_label == c.scene_label && o.error.is_none()
+            })
+            .map(|(_, o)| o.answer);
+        let o = run_case(out, c, first);
+        let outcome = match &o.error {
+            None => "finished".to_string(),
+            Some(e) => format!("failed: {}", e.chars().take(160).collect::<String>()),
+        };
+        let rel = 100.0 * (o.answer - o.reference) / o.reference;
+        let row = [
+            c.sweep.to_string(),
+            c.scene_label.clone(),
+            c.value.clone(),
+            outcome,
+            o.steps.to_string(),
+            o.retries.to_string(),
+            o.at_rest.to_string(),
+            format!("{:+.3}", 100.0 * o.area_drift),
+            format!("{:.1e}", o.energy_residual),
+            format!("{:.4} ({})", o.answer, c.answer.name()),
+            format!("{:.4}", o.reference),
+            format!("{rel:+.2}"),
+            format!("{:.2}", o.wall),
+        ];
+        table.row(&row);
+        csv.write_record(&row).expect(IN_MEMORY);
+        outcomes.push(o);
+        eprint!(".");
+    }
+    eprintln!();
+    let failed = outcomes.iter().filter(|o| o.error.is_some()).count();
+    let text = format!(
+        "{table}\n{} runs, {} finished, {failed} failed.\n",
+        outcomes.len(),
+        outcomes.len() - failed
+    );
+    println!("{text}");
+    let md = write_table(out, "atlas", &text)?;
+    write_file(&out.join("atlas.csv"), csv.into_inner().expect(IN_MEMORY))?;
+    let mut sweeps: Vec<&str> = cases.iter().map(|c| c.sweep).collect();
+    sweeps.dedup();
+    for sweep in sweeps {
+        let mut answers: Vec<Curve> = Vec::new();
+        let mut drifts: Vec<Curve> = Vec::new();
+        for (c, o) in cases
+            .iter()
+            .zip(&outcomes)
+            .filter(|(c, _)| c.sweep == sweep)
+        {
+            let rel = 100.0 * (o.answer - o.reference) / o.reference;
+            for (curves, y) in [(&mut answers, rel), (&mut drifts, 100.0 * o.area_drift)] {
+                if !y.is_finite() {
+                    continue;
+                }
+                match curves.iter_mut().find(|s| s.name == c.scene_label) {
+                    Some(s) => s.points.push((c.x, y)),
+                    None => curves.push(Curve {
+                        name: c.scene_label.clone(),
+                        points: vec![(c.x, y)],
+                    }),
+                }
+            }
+        }
+        let log_x = sweep == "dt";
+        let x_label = match sweep {
+            "dt" => "Δt / accuracy-limited Δt",
+            "alpha" => "α",
+            "disorder" => "jitter / h",
+            "element" => "0 = T3, 1 = T6",
+            "interface" => "μ (2 = rough)",
+            _ => "aspect ratio a",
+        };
+        if !answers.is_empty() {
+            line_chart(
+                &out.join(format!("atlas_{sweep}.png")),
+                &format!("atlas, {sweep}: answer against its reference"),
+                x_label,
+                "answer vs reference [%]",
+                &answers,
+                log_x,
+                false,
+            )?;
+        }
+        if !drifts.is_empty() {
+            line_chart(
+                &out.join(format!("atlas_{sweep}_drift.png")),
+                &format!("atlas, {sweep}: area drift over the run"),
+                x_label,
+                "area change [%]",
+                &drifts,
+                log_x,
+                false,
+            )?;
+        }
+    }
+    println!("wrote {} and the charts beside it", md.display());
+    Ok(())
+}
+
+/// The CSV is built in memory and written once all runs are done.
+const IN_MEMORY: &str = "a CSV record writes to memory";
