@@ -316,7 +316,7 @@ fn detect_among(nodes: &[BoundaryNode], bodies: &[Rigid], dt: f64, tree: bool) -
 
 /// Removes contacts whose rows another contact of the same node already
 /// implies, so that the split of a node's force between bodies is
-/// determinate: a rough contact with body A ties the node to A's velocity
+/// determinate: a rough contact with body A that touches ties the node to A's velocity
 /// except for separation along `n_A`; a contact with a body B moving with A
 /// and `n_A·n_B ≥ 0` can then never be violated, and its multiplier would
 /// only trade force with A's (the foot of a column between wall and floor).
@@ -327,6 +327,7 @@ fn drop_implied(contacts: &mut Vec<Contact>, bodies: &[Rigid]) {
             a.node == c.node
                 && a.body != c.body
                 && matches!(ba.interface, Interface::Rough)
+                && a.gap <= TOUCHING * a.length
                 && !ba.is_free()
                 && !bc.is_free()
                 && ba.velocity == bc.velocity
@@ -367,10 +368,29 @@ fn corner_normal(shape: &Shape, corner: [f64; 2], d: [f64; 2]) -> [f64; 2] {
     }
 }
 
-/// The contact law of an interface at one contact.
-fn contact_cone(interface: Interface, c: &Contact) -> ContactCone {
+/// A contact touches when its gap is at most this share of the length of
+/// soil boundary the node stands for (its local spacing, also in a refined
+/// cloud whose nominal spacing is coarser). The interior-point solution
+/// leaves a node resting on a body a separation velocity of round-off
+/// size, so an exact zero would let it slide frictionlessly the next step;
+/// a node beside a footing's corner is a spacing away.
+pub const TOUCHING: f64 = 0.01;
+
+/// The contact law of an interface at one contact; `touching`: whether the
+/// node touches the body at the start of the step.
+///
+/// A rough or adhesive interface ties or drags only a node that touches:
+/// a candidate node still short of the body (within the detection
+/// tolerance, `0.25·h` and the step's reach) is held by the normal row
+/// alone for this step. Tied unconditionally, the surface nodes beside a
+/// rough footing's corners moved down with it and widened it by the
+/// tolerance: N_c came out 12.5 % above 2 + π on a cloud whose nominal
+/// spacing is 0.25, however fine the cloud was made. Coulomb friction
+/// needs no switch: its cone already gives slip room `g/Δt` to a gap.
+fn contact_cone(interface: Interface, c: &Contact, touching: bool) -> ContactCone {
     match interface {
         Interface::Smooth => ContactCone::Frictionless,
+        Interface::Rough | Interface::Adhesion(_) if !touching => ContactCone::Frictionless,
         Interface::Rough => ContactCone::Rough,
         Interface::Friction(mu) => ContactCone::Coulomb { mu },
         Interface::Adhesion(a) => ContactCone::Adhesive {
@@ -391,7 +411,9 @@ fn contact_cone(interface: Interface, c: &Contact) -> ContactCone {
 fn rows_of(c: &Contact, b: &Rigid, dt: f64) -> ContactRows {
     let t = c.tangent();
     let rate = c.gap.max(0.0) / dt;
-    let mut rows = contact_rows::<D2>(contact_cone(b.interface, c), &c.normal, &t, rate);
+    let touching = c.gap <= TOUCHING * c.length;
+    let law = contact_cone(b.interface, c, touching);
+    let mut rows = contact_rows::<D2>(law, &c.normal, &t, rate);
     if b.is_free() {
         return rows;
     }

@@ -49,9 +49,9 @@ fn area_extremes(areas: &[f64]) -> (f64, f64) {
 ///   +0.022 %; without the rows the same window loses 1.2 %);
 /// - over the whole run the area stays within 1 % of the initial one.
 ///   Measured with the scene's mesh memory (`alpha_keep = 2.0`): between
-///   −0.36 % and +0.11 %, −0.35 % at the end; the connectivity is unchanged
-///   for the first 90 of the 100 steps, and the loss after it comes from the
-///   alpha shape dropping boundary triangles.
+///   −0.55 % and +0.003 %, −0.55 % at the end (−0.36 % before rough
+///   contacts tied only touching nodes); the loss comes from the alpha
+///   shape dropping boundary triangles.
 ///
 /// Before the boundary-flux rows, measured (h = 0.1 m, Δt = 5 ms): −1.2 %
 /// by t = 0.25 s with the element count unchanged, −4.9 % by t = 0.5 s
@@ -83,14 +83,16 @@ fn tresca_collapse_conserves_area() {
     assert!(lo > -0.01 && hi < 0.01, "area change {lo:+e} / {hi:+e}");
 }
 
-/// The same run without mesh memory loses more than the 1 % limit
-/// (measured: 228 → 226 elements at step 52, −0.47 %, → 224 at step 88,
-/// −1.69 % in all; α = 1.6 would give −0.82 %, as does alpha_keep = 1.6):
-/// the memory, not a lucky scene, keeps the area.
+/// Without mesh memory the whole run keeps its area within the same 1 %:
+/// measured −0.555 % at worst against −0.551 % with the memory. Before
+/// rough contacts tied only touching nodes, the run without memory lost
+/// −1.69 % (nodes short of the floor were dragged with it and stretched
+/// the surface triangles the alpha shape then dropped), and the memory was
+/// what kept it within the limit.
 #[test]
-fn tresca_collapse_without_mesh_memory_loses_area() {
+fn tresca_collapse_keeps_its_area_without_mesh_memory_too() {
     let rows = collapse("collapse-no-memory", |s| s.mesh.alpha_keep = None);
     let areas: Vec<f64> = rows.iter().map(|r| r.area).collect();
-    let (lo, _) = area_extremes(&areas);
-    assert!(lo < -0.01, "area change {lo:+e}");
+    let (lo, hi) = area_extremes(&areas);
+    assert!(lo > -0.01 && hi < 0.01, "area change {lo:+e} / {hi:+e}");
 }

@@ -85,6 +85,32 @@ fn prandtl_reissner_mc30_within_two_percent() {
     );
 }
 
+/// A rough footing on weightless Tresca soil carries the same 2 + π as a
+/// smooth one (Prandtl's rough and Hill's smooth mechanisms): the adaptive
+/// scene with a rough footing, within 0.2 % (measured +0.11 % after 8
+/// cycles). Rough contact tied every candidate node before, also those
+/// beside the corners within the detection tolerance, and this read
+/// +12.5 % however far the cloud was refined.
+#[test]
+fn adaptive_rough_tresca_footing_reads_the_same_factor() {
+    let mut scene = Scene::load(Path::new("configs/footing_tresca_adaptive.toml")).unwrap();
+    scene.output.vtk = false;
+    let footing = scene
+        .rigid_bodies
+        .iter_mut()
+        .find(|b| b.name == "footing")
+        .unwrap();
+    footing.interface = pfem::config::Interface::Rough;
+    let (n, _, _) = nc(&scene, "tresca_adaptive_rough");
+    let exact = reference().prandtl.n_c;
+    let err = (n - exact) / exact;
+    println!(
+        "adaptive rough Tresca N_c = {n:.5} (error {:+.3} %)",
+        100.0 * err
+    );
+    assert!(err.abs() < 2e-3, "N_c = {n}: error {:.3} %", 100.0 * err);
+}
+
 /// Mohr–Coulomb φ = 30° from a uniform cloud with `[adapt]`
 /// (configs/footing_mc30_adaptive.toml, h = 0.5, no hand-placed zones):
 /// within 0.3 % of the tabulated exact N_c (measured −0.18 % on 7,066

@@ -190,3 +190,15 @@ fn running_mean(curve: &[(f64, f64)], window: usize) -> Vec<f64> {
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::running_mean;
+
+    #[test]
+    fn running_mean_is_centred_and_cut_short_at_the_ends() {
+        let curve: Vec<(f64, f64)> = (1..=5).map(|k| (0.0, k as f64)).collect();
+        assert_eq!(running_mean(&curve, 3), vec![1.5, 2.0, 3.0, 4.0, 4.5]);
+        assert_eq!(running_mean(&curve, 1), vec![1.0, 2.0, 3.0, 4.0, 5.0]);
+    }
+}

@@ -15,7 +15,8 @@ use std::path::{Path, PathBuf};
 /// its wall time:
 ///
 /// * `dt` — the time step from the accuracy-limited value to 100× it at a
-///   fixed end time: column a = 0.5 to rest (runout), a footing pushed
+///   fixed end time: column a = 0.5 to rest (runout; also with mesh
+///   memory, `alpha_keep = 2`), a footing pushed
 ///   0.3·B (force at the end), a cylinder dropped on clay (embedment at
 ///   rest); the reference is the smallest Δt's answer;
 /// * `alpha` — the alpha-shape parameter from 1.05 to 2.5 (footing N_c,
@@ -195,6 +196,21 @@ fn cases(full: bool, only: &[String]) -> Result<Vec<Case>, pfem::Error> {
                 format!("{k}× ({dt} s)"),
                 k,
                 column_at(&column, dt, 1.0),
+                &column_path,
+                Answer::Runout,
+                Reference::First,
+            );
+            // The same with mesh memory: the last step's triangles stay
+            // while R ≤ 2·h̄, so a small Δt's many remeshes do not each
+            // drop stretched boundary triangles.
+            let mut s = column_at(&column, dt, 1.0);
+            s.mesh.alpha_keep = Some(2.0);
+            add(
+                "dt",
+                "column a = 0.5, alpha_keep = 2",
+                format!("{k}× ({dt} s)"),
+                k,
+                s,
                 &column_path,
                 Answer::Runout,
                 Reference::First,
