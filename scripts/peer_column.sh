@@ -4,21 +4,23 @@
 # (L0 = 0.2, H0 = 0.1) and a = 2 (L0 = 0.1, H0 = 0.2), each code at three
 # resolutions of its own, all in one invocation on one machine.
 #
-# The peer is Kratos Multiphysics' MPM (implicit, from PyPI), run by the
-# harness the workplace provides beside the repository; without it this
-# script says so and compares nothing. It is a benchmark, not a test.
+# The peer is Kratos Multiphysics' MPM (implicit, from PyPI), run by a
+# harness kept outside this repository: PFEM_PEER names its script (it
+# takes L0 H0 CELL DT T_END FLOOR INTEGRATION WORKDIR from the environment
+# and prints `runout_m= height_m= wall_s=` last). Without it this script
+# says so and compares nothing. It is a benchmark, not a test.
 #
 # Usage: scripts/peer_column.sh [OUT]      (default out/peer)
 #   PFEM=target/release/pfem   SPACINGS="0.02 0.015 0.01"   (pfem particle spacings)
 #   CELLS="0.02 0.01 0.005"    (peer grid cells; Δt 1e-3, 5e-4 below 0.01)
-#   TIMEOUT=1800 (seconds per run)   PFEM_PEER=path of the peer harness
+#   TIMEOUT=1800 (seconds per run)   PFEM_PEER=path of the peer harness script
 # Writes OUT/peer_column.md (the table) and OUT/peer_column.csv; each run's
 # log and output under OUT/runs/.
 set -uo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-PEER="${PFEM_PEER:-$ROOT/../shared/peers/run_peer_column.sh}"
-if [ ! -f "$PEER" ]; then
-  echo "peer_column.sh: no peer harness at $PEER (set PFEM_PEER to run_peer_column.sh); nothing compared"
+PEER="${PFEM_PEER:-}"
+if [ -z "$PEER" ] || [ ! -f "$PEER" ]; then
+  echo "peer_column.sh: no peer harness (set PFEM_PEER to its script; got '${PEER}'); nothing compared"
   exit 0
 fi
 OUT="${1:-out/peer}"
