@@ -70,6 +70,25 @@ impl Particles {
         self.id.is_empty()
     }
 
+    /// Keeps the particles whose `keep` flag is set, in their order, and
+    /// renumbers the ids to the new indices.
+    ///
+    /// # Panics
+    /// If `keep` is shorter than the store.
+    pub fn retain_renumbered(&mut self, keep: &[bool]) {
+        fn retain<T>(v: &mut Vec<T>, keep: &[bool]) {
+            let mut k = keep.iter();
+            v.retain(|_| *k.next().expect("a keep flag per particle"));
+        }
+        retain(&mut self.pos, keep);
+        retain(&mut self.vel, keep);
+        retain(&mut self.body, keep);
+        retain(&mut self.spacing, keep);
+        retain(&mut self.mean_stress, keep);
+        retain(&mut self.plastic_strain, keep);
+        self.id = (0..self.pos.len() as u64).map(ParticleId).collect();
+    }
+
     /// Appends one particle of nominal spacing `spacing`, unstressed and
     /// unstrained.
     pub fn push(&mut self, id: ParticleId, pos: [f64; 2], vel: [f64; 2], body: u32, spacing: f64) {

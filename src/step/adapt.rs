@@ -51,6 +51,7 @@
 use super::{solve_step, Context, Solved};
 use crate::error::Error;
 use crate::particles::Particles;
+use crate::remesh::boundary_edges;
 use crate::particles::{jitter_angle, ParticleId};
 use crate::scene::Adapt;
 use crate::state::State;
@@ -154,35 +155,29 @@ pub fn refine(
     jitter: f64,
 ) -> (usize, f64) {
     let refinable = |t: [u64; 3]| {
-        [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])]
+        sides(t)
             .iter()
             .any(|&(a, b)| len(&p.pos, a, b) >= 2.0 * adapt.h_min)
     };
     // Elements already at h_min cannot take more particles: the share is
-    // of what the others dissipate, or it would stay spent on them. With
-    // nothing left to dissipate in, nothing is marked.
-    let d = eta;
-    let mut order: Vec<usize> = (0..tris.len())
-        .filter(|&e| d[e] > 0.0 && refinable(tris[e]))
-        .collect();
-    let total: f64 = order.iter().map(|&e| d[e]).sum();
-    order.sort_by(|&i, &j| d[j].total_cmp(&d[i]).then(i.cmp(&j)));
+    // of what the others carry, or it would stay spent on them. With
+    // nothing left to carry it, nothing is marked.
+    let order = ranked(eta, |e| eta[e] > 0.0 && refinable(tris[e]));
+    let total: f64 = order.iter().map(|&e| eta[e]).sum();
     let mut edges = BTreeSet::new();
     let mut carried = 0.0;
     let mut cut = 0.0;
     for e in order {
         let done = match level {
-            Some(l) => d[e] < l,
+            Some(l) => eta[e] < l,
             None => carried >= adapt.share * total,
         };
         if done {
             break;
         }
-        carried += d[e];
-        cut = d[e];
-        let t = tris[e];
-        for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
-            let (a, b) = (a.min(b), a.max(b));
+        carried += eta[e];
+        cut = eta[e];
+        for (a, b) in sides(tris[e]) {
             if len(&p.pos, a, b) >= 2.0 * adapt.h_min {
                 edges.insert((a, b));
             }
@@ -229,12 +224,10 @@ pub fn coarsen(p: &mut Particles, tris: &[[u64; 3]], eta: &[f64]) -> usize {
     if tris.is_empty() || eta.len() != tris.len() {
         return 0;
     }
-    let mut order: Vec<usize> = (0..eta.len()).collect();
-    order.sort_by(|&i, &j| eta[j].total_cmp(&eta[i]).then(i.cmp(&j)));
     let total: f64 = eta.iter().sum();
     let mut active = vec![false; eta.len()];
     let mut carried = 0.0;
-    for e in order {
+    for e in ranked(eta, |_| true) {
         if carried >= ACTIVE_SHARE * total {
             break;
         }
@@ -242,26 +235,25 @@ pub fn coarsen(p: &mut Particles, tris: &[[u64; 3]], eta: &[f64]) -> usize {
         active[e] = true;
     }
     let n = p.len();
-    let mut quiet = vec![true; n];
-    let mut meshed = vec![false; n];
-    let mut sides: BTreeMap<(u64, u64), u32> = BTreeMap::new();
-    for (t, &a) in tris.iter().zip(&active) {
+    let mut removable = vec![false; n];
+    for t in tris {
         for &v in t {
-            meshed[v as usize] = true;
-            quiet[v as usize] &= !a;
-        }
-        for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
-            *sides.entry((a.min(b), a.max(b))).or_default() += 1;
+            removable[v as usize] = true;
         }
     }
-    let mut removable: Vec<bool> = (0..n).map(|i| meshed[i] && quiet[i]).collect();
-    let mut neighbours: Vec<Vec<u64>> = vec![Vec::new(); n];
-    for (&(a, b), &c) in &sides {
-        let (ia, ib) = (a as usize, b as usize);
-        if c == 1 {
-            removable[ia] = false;
-            removable[ib] = false;
+    for (t, _) in tris.iter().zip(&active).filter(|(_, &a)| a) {
+        for &v in t {
+            removable[v as usize] = false;
         }
+    }
+    for [a, b] in boundary_edges(tris) {
+        removable[a as usize] = false;
+        removable[b as usize] = false;
+    }
+    let edges: BTreeSet<(u64, u64)> = tris.iter().flat_map(|&t| sides(t)).collect();
+    let mut neighbours: Vec<Vec<u64>> = vec![Vec::new(); n];
+    for &(a, b) in &edges {
+        let (ia, ib) = (a as usize, b as usize);
         let l = len(&p.pos, a, b);
         removable[ia] &= l < OVER_RESOLVED * p.spacing[ia];
         removable[ib] &= l < OVER_RESOLVED * p.spacing[ib];
@@ -280,15 +272,7 @@ pub fn coarsen(p: &mut Particles, tris: &[[u64; 3]], eta: &[f64]) -> usize {
     }
     let removed = keep.iter().filter(|&&k| !k).count();
     if removed > 0 {
-        let old = std::mem::take(p);
-        *p = Particles::with_capacity(old.len() - removed);
-        for i in (0..old.len()).filter(|&i| keep[i]) {
-            let id = ParticleId(p.len() as u64);
-            p.push(id, old.pos[i], old.vel[i], old.body[i], old.spacing[i]);
-            let k = p.len() - 1;
-            p.mean_stress[k] = old.mean_stress[i];
-            p.plastic_strain[k] = old.plastic_strain[i];
-        }
+        p.retain_renumbered(&keep);
     }
     removed
 }
@@ -317,15 +301,9 @@ fn guard_boundary(
     h_min: f64,
     jitter: f64,
 ) -> usize {
-    let mut count: BTreeMap<(u64, u64), u32> = BTreeMap::new();
-    for t in tris {
-        for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
-            *count.entry((a.min(b), a.max(b))).or_default() += 1;
-        }
-    }
-    let mut segments: Vec<(u64, u64)> = count
+    let mut segments: Vec<(u64, u64)> = boundary_edges(tris)
         .into_iter()
-        .filter_map(|(e, c)| (c == 1).then_some(e))
+        .map(|[a, b]| (a.min(b), a.max(b)))
         .collect();
     let interior: Vec<usize> = (first..p.len()).collect();
     if interior.is_empty() {
@@ -407,6 +385,18 @@ fn split(p: &mut Particles, a: u64, b: u64, h_min: f64, jitter: f64) -> u64 {
     id.0
 }
 
+/// The three edges of triangle `t`, each as (lower id, higher id).
+fn sides(t: [u64; 3]) -> [(u64, u64); 3] {
+    [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])].map(|(a, b)| (a.min(b), a.max(b)))
+}
+
+/// The elements `keep` admits, largest indicator first (ties by index).
+fn ranked(eta: &[f64], keep: impl Fn(usize) -> bool) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..eta.len()).filter(|&e| keep(e)).collect();
+    order.sort_by(|&i, &j| eta[j].total_cmp(&eta[i]).then(i.cmp(&j)));
+    order
+}
+
 /// Length of the segment between particles `a` and `b`.
 fn len(pos: &[[f64; 2]], a: u64, b: u64) -> f64 {
     let (pa, pb) = (pos[a as usize], pos[b as usize]);
@@ -436,14 +426,14 @@ pub fn indicator(pos: &[[f64; 2]], tris: &[[u64; 3]], dissipation: &[f64]) -> Ve
     };
     let areas: Vec<f64> = tris.iter().map(|&t| area(t)).collect();
     let density: Vec<f64> = dissipation.iter().zip(&areas).map(|(d, a)| d / a).collect();
-    let mut sides: BTreeMap<(u64, u64), Vec<usize>> = BTreeMap::new();
-    for (e, t) in tris.iter().enumerate() {
-        for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
-            sides.entry((a.min(b), a.max(b))).or_default().push(e);
+    let mut shared: BTreeMap<(u64, u64), Vec<usize>> = BTreeMap::new();
+    for (e, &t) in tris.iter().enumerate() {
+        for edge in sides(t) {
+            shared.entry(edge).or_default().push(e);
         }
     }
     let mut eta = vec![0.0; tris.len()];
-    for (&(a, b), es) in &sides {
+    for (&(a, b), es) in &shared {
         if let [e, f] = es[..] {
             let jump = 0.5 * (density[e] - density[f]).abs() * len(pos, a, b);
             eta[e] += jump;
