@@ -51,8 +51,8 @@
 use super::{solve_step, Context, Solved};
 use crate::error::Error;
 use crate::particles::Particles;
-use crate::remesh::boundary_edges;
 use crate::particles::{jitter_angle, ParticleId};
+use crate::remesh::boundary_edges;
 use crate::scene::Adapt;
 use crate::state::State;
 use kiddo::{ImmutableKdTree, SquaredEuclidean};

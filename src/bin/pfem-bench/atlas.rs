@@ -126,12 +126,18 @@ fn load(path: &str) -> Result<(Scene, PathBuf), pfem::Error> {
     Ok((s, p))
 }
 
-/// The column run to rest (1e-6 of the kinetic-energy scale, as the
-/// validated column) within `end` seconds at `dt`.
-fn column_at(base: &Scene, dt: f64, end: f64) -> Scene {
+/// `base` run to `end` seconds at `dt`.
+fn at_dt(base: &Scene, dt: f64, end: f64) -> Scene {
     let mut s = base.clone();
     s.time.dt = dt;
     s.time.steps = (end / dt).round().max(1.0) as usize;
+    s
+}
+
+/// The column run to rest (1e-6 of the kinetic-energy scale, as the
+/// validated column) within `end` seconds at `dt`.
+fn column_at(base: &Scene, dt: f64, end: f64) -> Scene {
+    let mut s = at_dt(base, dt, end);
     s.time.stop_at_rest = Some(1e-6);
     s.output.every = s.time.steps;
     s
@@ -155,6 +161,15 @@ fn tall_column(base: &Scene, a: f64) -> Scene {
     }
     s
 }
+
+/// A sweep of one mesh setting: its name, values, how it is set and how a
+/// value is printed.
+type MeshSweep = (
+    &'static str,
+    &'static [f64],
+    fn(&mut Scene, f64),
+    fn(f64) -> String,
+);
 
 fn cases(full: bool, only: &[String]) -> Result<Vec<Case>, pfem::Error> {
     let wanted = |s: &str| only.is_empty() || only.iter().any(|o| o == s);
@@ -218,9 +233,7 @@ fn cases(full: bool, only: &[String]) -> Result<Vec<Case>, pfem::Error> {
         }
         // The footing pushed 0.3·B: Δt·V = 0.01·B is the validated step.
         for k in [1.0, 2.0, 3.0, 5.0, 10.0, 30.0] {
-            let mut s = pushed.clone();
-            s.time.dt = 0.01 * k;
-            s.time.steps = (30.0 / k).round() as usize;
+            let s = at_dt(&pushed, 0.01 * k, 0.3);
             add(
                 "dt",
                 "footing pushed 0.3·B",
@@ -234,9 +247,7 @@ fn cases(full: bool, only: &[String]) -> Result<Vec<Case>, pfem::Error> {
         }
         // The dropped cylinder, 0.8 s: its scene's Δt is 10 ms.
         for k in [0.25, 0.5, 1.0, 2.0, 5.0, 10.0] {
-            let mut s = dropped.clone();
-            s.time.dt = 0.01 * k;
-            s.time.steps = (80.0 / k).round() as usize;
+            let s = at_dt(&dropped, 0.01 * k, 0.8);
             add(
                 "dt",
                 "dropped cylinder",
@@ -249,55 +260,45 @@ fn cases(full: bool, only: &[String]) -> Result<Vec<Case>, pfem::Error> {
             );
         }
     }
-    if wanted("alpha") {
-        for alpha in [1.05, 1.2, 1.3, 1.6, 2.0, 2.5] {
-            let mut s = footing.clone();
-            s.mesh.alpha = alpha;
-            add(
-                "alpha",
-                "Tresca footing",
-                alpha.to_string(),
-                alpha,
-                s,
-                &footing_path,
-                Answer::BearingFactor,
-                Reference::Value(exact_tresca),
-            );
-            let mut s = column_at(&column, column.time.dt, 1.0);
-            s.mesh.alpha = alpha;
-            add(
-                "alpha",
-                "column a = 0.5",
-                alpha.to_string(),
-                alpha,
-                s,
-                &column_path,
-                Answer::Runout,
-                Reference::Lube,
-            );
+    // Mesh settings, each on the footing and the column.
+    let mesh_sweeps: [MeshSweep; 2] = [
+        (
+            "alpha",
+            &[1.05, 1.2, 1.3, 1.6, 2.0, 2.5],
+            |s, x| s.mesh.alpha = x,
+            |x| x.to_string(),
+        ),
+        (
+            "disorder",
+            &[0.0, 0.1, 0.2, 0.3],
+            |s, x| s.mesh.jitter = x,
+            |x| format!("{x}·h"),
+        ),
+    ];
+    for (sweep, values, set, label) in mesh_sweeps {
+        if !wanted(sweep) {
+            continue;
         }
-    }
-    if wanted("disorder") {
-        for jitter in [0.0, 0.1, 0.2, 0.3] {
+        for &x in values {
             let mut s = footing.clone();
-            s.mesh.jitter = jitter;
+            set(&mut s, x);
             add(
-                "disorder",
+                sweep,
                 "Tresca footing",
-                format!("{jitter}·h"),
-                jitter,
+                label(x),
+                x,
                 s,
                 &footing_path,
                 Answer::BearingFactor,
                 Reference::Value(exact_tresca),
             );
             let mut s = column_at(&column, column.time.dt, 1.0);
-            s.mesh.jitter = jitter;
+            set(&mut s, x);
             add(
-                "disorder",
+                sweep,
                 "column a = 0.5",
-                format!("{jitter}·h"),
-                jitter,
+                label(x),
+                x,
                 s,
                 &column_path,
                 Answer::Runout,

@@ -8,7 +8,7 @@
 
 use pfem::driver::RunTimings;
 use pfem::output::HistoryFile;
-use pfem::report::ColumnSummary;
+use pfem::report::{ColumnSummary, PenetrationSummary};
 use std::path::Path;
 
 /// A run's summary.
@@ -74,20 +74,21 @@ impl Summary {
     /// F/(c·B) of the penetrating body at the last step (NaN without a
     /// `report.penetration`).
     pub fn final_factor(&self) -> f64 {
-        self.0
-            .penetration
-            .as_ref()
-            .and_then(|p| p.final_factor)
-            .unwrap_or(f64::NAN)
+        self.penetration(|p| p.final_factor)
     }
 
     /// How deep the penetrating body ends (NaN without a
     /// `report.penetration`).
     pub fn final_depth(&self) -> f64 {
+        self.penetration(|p| p.final_depth)
+    }
+
+    /// A value of the penetration report, NaN where there is none.
+    fn penetration(&self, value: impl Fn(&PenetrationSummary) -> Option<f64>) -> f64 {
         self.0
             .penetration
             .as_ref()
-            .and_then(|p| p.final_depth)
+            .and_then(value)
             .unwrap_or(f64::NAN)
     }
 
