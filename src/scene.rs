@@ -180,6 +180,21 @@ pub enum ElementKind {
     T6,
 }
 
+/// How the interior of a deformable body is filled with particles.
+#[derive(Debug, Clone, Copy, Deserialize, Serialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Fill {
+    /// Nested aligned triangular lattices that follow the spacing field
+    /// (the validated path).
+    #[default]
+    Lattice,
+    /// A random cloud of the lattice's density: Bridson's Poisson-disk
+    /// sampling with no two particles closer than
+    /// [`crate::particles::POISSON_RADIUS`]·h, seeded by `mesh.seed`
+    /// (one spacing per body: no refine zones).
+    Poisson,
+}
+
 /// Discretisation settings.
 #[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
@@ -190,6 +205,11 @@ pub struct MeshSettings {
     pub alpha: f64,
     /// Relative deterministic jitter of lattice particles (× local spacing).
     pub jitter: f64,
+    /// How body interiors are filled: a lattice or a random cloud.
+    pub fill: Fill,
+    /// Seed of the random cloud (`fill = "poisson"`): the same seed gives
+    /// the same particles.
+    pub seed: u64,
     /// T6: tie each boundary edge's normal velocity to be linear, so the
     /// particle boundary conserves the area the element conserves
     /// (default: on in dynamic mode, off in quasi-static mode, where the
@@ -216,6 +236,8 @@ impl Default for MeshSettings {
             element: ElementKind::T6,
             alpha: 1.3,
             jitter: 1e-6,
+            fill: Fill::Lattice,
+            seed: 0,
             boundary_flux: None,
             alpha_keep: None,
         }

@@ -8,7 +8,8 @@
 use super::budget::{gib, Budget, Source, MIN_SCAN, SCAN_PER_PARTICLE};
 use super::error::{from_toml_error, KeyIndex};
 use super::{
-    Body, Interface, Limits, Material, Mode, Model, MotionKind, RigidBody, Scene, SceneError, Shape,
+    Body, Fill, Interface, Limits, Material, Mode, Model, MotionKind, RigidBody, Scene, SceneError,
+    Shape,
 };
 use crate::geometry::segments_intersect;
 use crate::particles::{has_interior_particles, is_fillable, min_spacing, scan_estimate};
@@ -550,6 +551,17 @@ impl<'a> Checker<'a> {
             "use finite numbers",
         );
         let shape_ok = self.shape(&format!("{at}.shape"), &b.shape, true);
+        self.require(
+            s.mesh.fill == Fill::Lattice || b.refine.is_empty(),
+            &format!("{at}.refine"),
+            || {
+                format!(
+                    "body \"{}\" has refine zones, but the random fill (mesh.fill = \"poisson\") has one spacing per body",
+                    b.name
+                )
+            },
+            "remove the refine zones (use [adapt] to refine where the mechanism is), or use mesh.fill = \"lattice\"",
+        );
         for (k, z) in b.refine.iter().enumerate() {
             self.refinement(&format!("{at}.refine[{k}]"), b, z);
         }

@@ -14,13 +14,19 @@
 //!    `l ≤ l_req(x)` ([`required_level`]); any lattice point is kept only if
 //!    it lies inside at depth `≥ 0.5·h(x)`. Order: level, then `j`, then `i`.
 //!
+//! With `mesh.fill = "poisson"` the interior is instead a random cloud:
+//! Bridson's Poisson-disk sampling of the body's bounding box (seeded by
+//! `mesh.seed` and the body's index, no two points closer than
+//! [`POISSON_RADIUS`]·h), kept where it lies inside at depth `≥ 0.5·h`, in
+//! the sampler's order. The boundary is filled as for the lattice.
+//!
 //! Then every particle except polygon vertices and feature points is moved by
 //! `mesh.jitter·h(x)` in a direction hashed from its id (splitmix64): interior
 //! particles in that direction, boundary particles by its component along
 //! their edge, so that they stay on the boundary.
 
 use super::{level_for, local_spacing, min_spacing, ParticleId, Particles, MAX_LEVEL};
-use crate::scene::{Body, Point, Scene};
+use crate::scene::{Body, Fill, Point, Scene};
 use std::ops::ControlFlow;
 
 /// Relative tolerance (× body size) for a rigid vertex to lie on an edge.
@@ -61,13 +67,17 @@ pub fn fill_bodies(scene: &Scene) -> Particles {
             continue;
         }
         let mut seeds = boundary_seeds(body, &features);
-        let _ = for_each_interior(body, |p| {
+        let mut interior = |p| {
             seeds.push(Seed {
                 pos: p,
                 kind: Kind::Interior,
             });
             ControlFlow::Continue(())
-        });
+        };
+        let _ = match scene.mesh.fill {
+            Fill::Lattice => for_each_interior(body, interior),
+            Fill::Poisson => for_each_poisson(body, scene.mesh.seed ^ b as u64, &mut interior),
+        };
         for s in seeds {
             let id = ParticleId(out.len() as u64);
             let pos = jittered(s, id, local_spacing(body, s.pos), scene.mesh.jitter);
@@ -209,6 +219,37 @@ fn for_each_interior(body: &Body, mut f: impl FnMut(Point) -> ControlFlow<()>) -
                 ControlFlow::Continue(())
             }
         })?;
+    }
+    ControlFlow::Continue(())
+}
+
+/// Smallest distance between two particles of the random fill, × spacing.
+/// Bridson's sampler (30 candidates per point) packs about 0.61 points per
+/// r², so r = 0.725·h gives the lattice's density of 2/(√3·h²) = 1.155/h²
+/// (measured on the footing's body at h = 0.1: 2,184–2,225 particles over
+/// four seeds against the lattice's 2,203; the test
+/// `poisson_fill_has_the_lattice_density`).
+pub const POISSON_RADIUS: f64 = 0.725;
+
+/// Calls `f` on every interior particle of the random fill of `body` (one
+/// spacing: `body.spacing`) in the sampler's order, stopping early when `f`
+/// breaks.
+fn for_each_poisson(
+    body: &Body,
+    seed: u64,
+    mut f: impl FnMut(Point) -> ControlFlow<()>,
+) -> ControlFlow<()> {
+    let h = body.spacing;
+    let (lo, hi) = body.shape.bbox();
+    let mut sampler = fast_poisson::Poisson2D::new();
+    sampler
+        .with_dimensions([hi[0] - lo[0], hi[1] - lo[1]], POISSON_RADIUS * h)
+        .with_seed(splitmix64(seed));
+    for q in sampler.iter() {
+        let p = [lo[0] + q[0], lo[1] + q[1]];
+        if body.shape.project(p).distance <= -0.5 * h * (1.0 - 1e-9) {
+            f(p)?;
+        }
     }
     ControlFlow::Continue(())
 }

@@ -176,3 +176,46 @@ fn levels_follow_the_spacing() {
     assert_eq!(level_for(0.25, 0.0), MAX_LEVEL);
     assert_eq!(splitmix64(0), 0xE220_A839_7B1D_CDAF);
 }
+
+/// The footing's body on a finer cloud (h = 0.1), filled at random.
+fn poisson(seed: u64) -> Scene {
+    let mut s = scene(&FOOTING.replace("spacing = 0.25\n", "spacing = 0.1\n"));
+    s.mesh.fill = crate::config::Fill::Poisson;
+    s.mesh.seed = seed;
+    s
+}
+
+#[test]
+fn poisson_fill_has_the_lattice_density() {
+    let lattice = {
+        let mut s = poisson(0);
+        s.mesh.fill = crate::config::Fill::Lattice;
+        fill_bodies(&s)
+    };
+    let counts: Vec<usize> = (0..4)
+        .map(|seed| fill_bodies(&poisson(seed)).len())
+        .collect();
+    let mean = counts.iter().sum::<usize>() as f64 / counts.len() as f64;
+    let ratio = mean / lattice.len() as f64;
+    // Same number of particles within 2 % (2,184–2,225 against 2,203).
+    assert!((ratio - 1.0).abs() < 0.02, "poisson/lattice = {ratio}");
+}
+
+#[test]
+fn poisson_fill_is_seeded_inside_and_keeps_its_distance() {
+    let s = poisson(7);
+    let p = fill_bodies(&s);
+    assert_eq!(p, fill_bodies(&s));
+    assert_ne!(p.pos, fill_bodies(&poisson(8)).pos);
+    let shape = &s.bodies[0].shape;
+    assert!(p.pos.iter().all(|x| shape.project(*x).distance <= 1e-12));
+    // The boundary is the lattice's: 180 particles on a perimeter of 18.
+    let boundary = 180;
+    let interior = &p.pos[boundary..];
+    let h = 0.1;
+    for (d, x) in nearest(interior).iter().zip(interior) {
+        assert!(*d >= POISSON_RADIUS * h * (1.0 - 1e-5), "{x:?}: {d}");
+        let depth = -shape.project(*x).distance;
+        assert!(depth >= 0.5 * h * (1.0 - 1e-5), "{x:?} at depth {depth}");
+    }
+}

@@ -258,6 +258,7 @@ fn inline_faults_name_their_keys() {
             "spacing = 0.25\nrefine = [{ center = [0.0, 0.0], radius = -1.0, spacing = 0.1 }]\n",
             "bodies[0].refine[0].radius",
         ),
+        ("alpha = 1.3", "alpha = 1.3\nfill = \"random\"", "mesh.fill"),
         (soil, "shape = { polygon = { points = [[-3.0, 0.0], [3.0, 0.0]] } }", "bodies[0].shape.polygon.points"),
         (
             soil,
@@ -271,6 +272,31 @@ fn inline_faults_name_their_keys() {
     ];
     for (from, to, key) in cases {
         assert_eq!(key_after(from, to), *key, "replacing `{from}` by `{to}`");
+    }
+}
+
+#[test]
+fn the_random_fill_refuses_refine_zones() {
+    let text = footing()
+        .replace("alpha = 1.3", "alpha = 1.3\nfill = \"poisson\"\nseed = 3")
+        .replace(
+            "spacing = 0.25\n",
+            "spacing = 0.25\nrefine = [{ center = [0.0, 0.0], radius = 0.5, spacing = 0.1 }]\n",
+        );
+    match Scene::from_toml(&text, Path::new("random.toml")) {
+        Ok(_) => panic!("a random fill with refine zones validates"),
+        Err(e) => {
+            assert_eq!(e.key, "bodies[0].refine");
+            assert!(e.line.is_some(), "{e}");
+            let shown = e.to_string();
+            assert!(shown.contains("random.toml"), "{shown}");
+            assert!(shown.contains("mesh.fill"), "{shown}");
+        }
+    }
+    // Without the zones it is a valid scene.
+    let text = footing().replace("alpha = 1.3", "alpha = 1.3\nfill = \"poisson\"\nseed = 3");
+    if let Err(e) = Scene::from_toml(&text, Path::new("random.toml")) {
+        panic!("{e}");
     }
 }
 

@@ -3,7 +3,7 @@
 use crate::common::{create_dir, run_scene, runs_dir, write_file, write_table};
 use crate::records::{History, Summary};
 use crate::table::Markdown;
-use pfem::config::{ElementKind, Interface, Model, NonAssociated, Scene, Shape};
+use pfem::config::{ElementKind, Fill, Interface, Model, NonAssociated, Scene, Shape};
 use pfem::output::{line_chart, Curve};
 use std::path::{Path, PathBuf};
 
@@ -22,13 +22,16 @@ use std::path::{Path, PathBuf};
 /// * `alpha` — the alpha-shape parameter from 1.05 to 2.5 (footing N_c,
 ///   column runout);
 /// * `disorder` — lattice jitter 0 … 0.3·h (footing, column);
+/// * `random` — random clouds of the lattice's density (Poisson-disk fill,
+///   five seeds) against the lattice, on a uniform footing and the column;
 /// * `element` — T3 against T6 on Tresca, Mohr–Coulomb ψ = φ and ψ = 0;
 /// * `material` — the column with ψ = 0, with ψ = φ falling to 0 over a
 ///   plastic shear strain of 0.2 (critical state), and with ψ = φ;
 /// * `interface` — a footing smooth, rough and Coulomb μ = 0.1 … 1 (on
 ///   weightless soil all give the same N_c);
 /// * `deformation` — tall columns, a = 2 and 4 (6 with `--full`); a smooth
-///   footing pushed to 1·B and 2·B;
+///   footing pushed to 1·B and 2·B; a rough pipe pushed to 6·D into soil
+///   with weight;
 /// * `blade` — a smooth blade 1, 2 and 4 spacings wide cutting a layer in
 ///   two (F/(c·B) at the end, and the area it keeps);
 /// * `slope` — a vertical cut of height H at γH/c = 3.5 … 4.5, across its
@@ -40,7 +43,7 @@ use std::path::{Path, PathBuf};
 #[derive(clap::Args)]
 pub struct Args {
     /// Sweeps to run (comma-separated; default all): dt, alpha, disorder,
-    /// element, material, interface, deformation, blade, slope.
+    /// random, element, material, interface, deformation, blade, slope.
     #[arg(long, value_delimiter = ',')]
     only: Vec<String>,
     /// Add the largest cases (a = 6 column).
@@ -127,6 +130,8 @@ const DROPPED: &str = "tests/scenes/dropped_small.toml";
 const CUT: &str = "tests/scenes/vertical_cut_small.toml";
 const BLADE: &str = "tests/scenes/blade_cut_small.toml";
 const DEEP_FOOTING: &str = "tests/scenes/footing_deep_small.toml";
+const UNIFORM_FOOTING: &str = "tests/scenes/footing_tresca_uniform.toml";
+const DEEP_PIPE: &str = "tests/scenes/pipe_deep_small.toml";
 
 fn load(path: &str) -> Result<(Scene, PathBuf), pfem::Error> {
     let p = PathBuf::from(path);
@@ -214,6 +219,8 @@ fn cases(full: bool, only: &[String]) -> Result<Vec<Case>, pfem::Error> {
     let (cut, cut_path) = load(CUT)?;
     let (blade, blade_path) = load(BLADE)?;
     let (deep_footing, deep_footing_path) = load(DEEP_FOOTING)?;
+    let (uniform, uniform_path) = load(UNIFORM_FOOTING)?;
+    let (deep_pipe, deep_pipe_path) = load(DEEP_PIPE)?;
     let exact_tresca = 2.0 + std::f64::consts::PI;
     let exact_mc30 = 30.139628;
     let mut out = Vec::new();
@@ -336,6 +343,45 @@ fn cases(full: bool, only: &[String]) -> Result<Vec<Case>, pfem::Error> {
                 label(x),
                 x,
                 s,
+                &column_path,
+                Answer::Runout,
+                Reference::Lube,
+            );
+        }
+    }
+    if wanted("random") {
+        // x = 0: the lattice (with the default tiny jitter); x = k: the
+        // random cloud of seed k.
+        for k in 0..=5u64 {
+            let value = if k == 0 {
+                "lattice".to_string()
+            } else {
+                format!("random, seed {k}")
+            };
+            let random = |base: &Scene| {
+                let mut s = base.clone();
+                if k > 0 {
+                    s.mesh.fill = Fill::Poisson;
+                    s.mesh.seed = k;
+                }
+                s
+            };
+            add(
+                "random",
+                "uniform Tresca footing, h = B/4",
+                value.clone(),
+                k as f64,
+                random(&uniform),
+                &uniform_path,
+                Answer::BearingFactor,
+                Reference::Value(exact_tresca),
+            );
+            add(
+                "random",
+                "column a = 0.5",
+                value,
+                k as f64,
+                random(&column_at(&column, column.time.dt, 1.0)),
                 &column_path,
                 Answer::Runout,
                 Reference::Lube,
@@ -465,6 +511,17 @@ fn cases(full: bool, only: &[String]) -> Result<Vec<Case>, pfem::Error> {
                 Reference::None,
             );
         }
+        // The rough pipe pushed into soil with weight (x: depth in D).
+        add(
+            "deformation",
+            "pipe pushed, soil with weight",
+            "to 6·D".to_string(),
+            6.0,
+            deep_pipe.clone(),
+            &deep_pipe_path,
+            Answer::FinalFactor,
+            Reference::None,
+        );
     }
     if wanted("blade") {
         let h = blade.bodies[0].spacing;
@@ -645,12 +702,13 @@ pub fn run(args: &Args, out: &Path) -> Result<(), pfem::Error> {
             "dt" => "Δt / accuracy-limited Δt",
             "alpha" => "α",
             "disorder" => "jitter / h",
+            "random" => "0 = lattice, k = random cloud of seed k",
             "element" => "0 = T3, 1 = T6",
             "interface" => "μ (2 = rough)",
             "material" => "0: ψ = 0, 1: ψ = φ → 0 (critical state), 2: ψ = φ",
             "blade" => "blade width / h",
             "slope" => "γH/c",
-            _ => "aspect ratio a (columns), depth / B (footing)",
+            _ => "aspect ratio a (columns), depth / B or D (footing, pipe)",
         };
         let (title, y_label) = if raw {
             (format!("atlas, {sweep}: answer"), "answer (table's units)")
