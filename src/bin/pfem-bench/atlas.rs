@@ -33,7 +33,8 @@ use std::path::{Path, PathBuf};
 ///   footing pushed to 1·B and 2·B; a rough pipe pushed to 6·D into soil
 ///   with weight;
 /// * `blade` — a smooth blade 1, 2 and 4 spacings wide cutting a layer in
-///   two (F/(c·B) at the end, and the area it keeps);
+///   two (F/(c·B) at the end, and the area it keeps), without and with the
+///   boundary-flux rows;
 /// * `slope` — a vertical cut of height H at γH/c = 3.5 … 4.5, across its
 ///   critical height (the classical upper bound is 3.83).
 ///
@@ -525,17 +526,27 @@ fn cases(full: bool, only: &[String]) -> Result<Vec<Case>, pfem::Error> {
     }
     if wanted("blade") {
         let h = blade.bodies[0].spacing;
-        for k in [1.0, 2.0, 4.0] {
-            add(
-                "blade",
-                "blade cutting a layer",
-                format!("width {k}·h"),
-                k,
-                blade_of(&blade, k * h),
-                &blade_path,
-                Answer::FinalFactor,
-                Reference::None,
-            );
+        // Also with the boundary-flux rows (off by default in quasi-static
+        // mode): without them the straight-edged particle boundary does not
+        // move with the T6 field and loses area of its own.
+        for (label, flux) in [
+            ("blade cutting a layer", None),
+            ("blade cutting a layer, boundary_flux", Some(true)),
+        ] {
+            for k in [1.0, 2.0, 4.0] {
+                let mut s = blade_of(&blade, k * h);
+                s.mesh.boundary_flux = flux;
+                add(
+                    "blade",
+                    label,
+                    format!("width {k}·h"),
+                    k,
+                    s,
+                    &blade_path,
+                    Answer::FinalFactor,
+                    Reference::None,
+                );
+            }
         }
     }
     if wanted("slope") {
