@@ -682,15 +682,9 @@ impl<'a> Checker<'a> {
         }
     }
 
-    /// `[adapt]`: a quasi-static scene, a finest spacing below the bodies',
-    /// a share in (0, 1], bounded cycles and particles.
+    /// `[adapt]`: a finest spacing below the bodies', a share in (0, 1],
+    /// bounded cycles and particles.
     fn adapt(&mut self, s: &Scene, a: &super::Adapt) {
-        self.require(
-            s.mode == Mode::QuasiStatic,
-            "adapt",
-            || "adaptive resolution runs in quasi-static scenes only, so far".into(),
-            "set mode = \"quasi-static\", or remove [adapt]",
-        );
         let coarsest = s.bodies.iter().map(|b| b.spacing).fold(0.0, f64::max);
         let h = a.h_min;
         self.require(

@@ -70,7 +70,6 @@ pub struct ColumnReport {
     l0: f64,
     h0: f64,
     spacing: f64,
-    initial: Vec<[f64; 2]>,
     /// tan of the steepest slope the column's material can stand at rest
     /// ([`repose_friction`]); `None` for a cohesive material.
     tan_repose: Option<f64>,
@@ -100,16 +99,17 @@ impl ColumnReport {
             l0: hi[0] - lo[0],
             h0,
             spacing: scene.bodies[body as usize].spacing,
-            initial: p.pos.clone(),
             tan_repose: repose_friction(material_of(scene, &scene.bodies[body as usize]))
                 .map(f64::tan),
         })
     }
 
     /// Angle to the horizontal of the early failure plane, from the
-    /// particles' initial positions and their speeds now: see
+    /// particles' positions in `state` and their speeds in `res`: see
     /// [`failure_plane_angle`], with moving meaning faster than a tenth of
-    /// the fastest particle. The driver measures it on the first step: the
+    /// the fastest particle. The driver measures it on the first step, whose
+    /// `state` is the initial configuration (with `[adapt]`, the cloud of
+    /// the step's last cycle, still unmoved): the
     /// mechanism by which the column at rest starts to collapse. (Later the
     /// moving wedge has left the rows of the initial lattice, and with
     /// critical-state dilatancy the band has lost its dilation.)
@@ -120,7 +120,7 @@ impl ColumnReport {
         let vmax = ids.iter().map(|&i| speed(i)).fold(0.0, f64::max);
         let points: Vec<([f64; 2], bool)> = ids
             .iter()
-            .map(|&i| (self.initial[i], speed(i) > 0.1 * vmax))
+            .map(|&i| (p.pos[i], speed(i) > 0.1 * vmax))
             .collect();
         failure_plane_angle(&points, [self.x0 + self.l0, self.y0], self.spacing)
     }

@@ -1,4 +1,4 @@
-//! Resolution that follows the mechanism (`[adapt]`, quasi-static).
+//! Resolution that follows the mechanism (`[adapt]`).
 //!
 //! After a step's solve each element gets an error indicator `η_e`, the
 //! jump of the plastic dissipation density across its edges weighted by
@@ -47,13 +47,19 @@
 //! refining and coarsening touch different particles. Removal renumbers
 //! the particles (ids are indices), so an id names the same particle only
 //! between adapted steps.
+//!
+//! In a dynamic scene each cycle re-solves the same step from the same
+//! start, so the cloud's momentum must survive the change: before the
+//! re-solve the new cloud is meshed, and the particles whose lumped mass
+//! changed share each body's deficit as one velocity shift
+//! ([`restore_momentum`]; docs/design.md §11, item 9).
 
 use super::{solve_step, Context, Solved};
 use crate::error::Error;
 use crate::particles::Particles;
 use crate::particles::{jitter_angle, ParticleId};
 use crate::remesh::boundary_edges;
-use crate::scene::Adapt;
+use crate::scene::{Adapt, Mode};
 use crate::state::State;
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use std::collections::{BTreeMap, BTreeSet};
@@ -95,11 +101,16 @@ pub fn cycles(
         seconds: first_seconds,
     }];
     let mut learned = 0.0;
+    let density: Vec<f64> = ctx.forms.iter().map(|f| f.density).collect();
     for _ in 0..adapt.cycles {
         let tris = &solved.mesh.triangles;
         if solved.fields.dissipation.len() != tris.len() {
             break;
         }
+        // Each body's momentum on the cloud the step started with, which
+        // the adapted cloud must carry too (dynamic mode).
+        let mass = lumped_masses(&state.particles, tris, &density);
+        let target = momentum(&state.particles, &mass, density.len());
         let eta = indicator(&state.particles.pos, tris, &solved.fields.dissipation);
         let total: f64 = solved.fields.dissipation.iter().sum();
         let level = (state.adapt_level > 0.0).then_some(state.adapt_level * total);
@@ -116,12 +127,26 @@ pub fn cycles(
         }
         // Quiet elements are never marked: refining and coarsening touch
         // different particles.
-        let removed = coarsen(&mut state.particles, tris, &eta);
+        let keep = coarsen(&mut state.particles, tris, &eta);
+        let removed = keep.iter().filter(|&&k| !k).count();
         if added + removed == 0 {
             break;
         }
         // The last step's triangles (alpha-shape memory) name the old cloud.
         state.mesh.clear();
+        if ctx.scene.mode == Mode::Dynamic {
+            // Mass before, by the particles' new indices (0: inserted).
+            let before: Vec<f64> = mass
+                .iter()
+                .copied()
+                .chain(std::iter::repeat(0.0))
+                .zip(&keep)
+                .filter_map(|(m, &k)| k.then_some(m))
+                .collect();
+            let next = super::remesh(ctx, state, super::partition(ctx, state));
+            let after = lumped_masses(&state.particles, &next.triangles, &density);
+            restore_momentum(&mut state.particles, &before, &after, &target);
+        }
         let start = Instant::now();
         let next = solve_step(ctx, state)?;
         let (before, after) = (solved.fields.objective, next.fields.objective);
@@ -206,7 +231,7 @@ pub const ACTIVE_SHARE: f64 = 0.99;
 pub const OVER_RESOLVED: f64 = 0.75;
 
 /// Removes the particles the mechanism no longer needs and renumbers the
-/// rest; returns how many it removed. A particle of `tris` (the mesh the
+/// rest; returns which of the particles it was given it kept. A particle of `tris` (the mesh the
 /// indicator `eta` was computed on, whose ids are the first particles')
 /// goes when it is interior (on no boundary edge), every element round it
 /// is quiet (outside the [`ACTIVE_SHARE`] of the indicator), and every edge from it is shorter than
@@ -220,9 +245,9 @@ pub const OVER_RESOLVED: f64 = 0.75;
 /// adapted step. What a removed particle carried — its plastic strain,
 /// lagged mean stress — goes with it: it lies in a rigid or quiet zone,
 /// where neither changes.
-pub fn coarsen(p: &mut Particles, tris: &[[u64; 3]], eta: &[f64]) -> usize {
+pub fn coarsen(p: &mut Particles, tris: &[[u64; 3]], eta: &[f64]) -> Vec<bool> {
     if tris.is_empty() || eta.len() != tris.len() {
-        return 0;
+        return vec![true; p.len()];
     }
     let total: f64 = eta.iter().sum();
     let mut active = vec![false; eta.len()];
@@ -270,11 +295,74 @@ pub fn coarsen(p: &mut Particles, tris: &[[u64; 3]], eta: &[f64]) -> usize {
             }
         }
     }
-    let removed = keep.iter().filter(|&&k| !k).count();
-    if removed > 0 {
+    if keep.iter().any(|&k| !k) {
         p.retain_renumbered(&keep);
     }
-    removed
+    keep
+}
+
+/// Each particle's lumped mass on the mesh `tris`: a third of `ρ·A` of
+/// every triangle round it, `ρ` the density of the body of the triangle's
+/// first vertex (the body its element takes its material from). It is the
+/// mass the step's inertia sees: T3 lumps in thirds, and T6's HRZ lumping
+/// puts `f_v` at each vertex and `f_m` at each midside node
+/// (`3·f_v + 3·f_m = 1`), whose velocity at the start of a step is the mean
+/// of its edge's ends, so a vertex carries `f_v + 2·f_m/2 = 1/3` of the
+/// momentum. Particles in no triangle (free) get 0.
+pub fn lumped_masses(p: &Particles, tris: &[[u64; 3]], density: &[f64]) -> Vec<f64> {
+    let mut mass = vec![0.0; p.len()];
+    for t in tris {
+        let [a, b, c] = t.map(|i| p.pos[i as usize]);
+        let rho = density[p.body[t[0] as usize] as usize];
+        let third = rho * crate::mesh::triangle_area(a, b, c) / 3.0;
+        for &i in t {
+            mass[i as usize] += third;
+        }
+    }
+    mass
+}
+
+/// Each body's momentum `Σ mᵢ vᵢ` over its particles, `bodies` bodies.
+pub fn momentum(p: &Particles, mass: &[f64], bodies: usize) -> Vec<[f64; 2]> {
+    let mut out = vec![[0.0; 2]; bodies];
+    for ((m, v), &b) in mass.iter().zip(&p.vel).zip(&p.body) {
+        let o = &mut out[b as usize];
+        o[0] += m * v[0];
+        o[1] += m * v[1];
+    }
+    out
+}
+
+/// Restores each body's momentum to `target` after the cloud changed
+/// (dynamic mode). A removed particle's momentum does not vanish with it:
+/// its mass goes to the triangles that fill its place, and an inserted
+/// particle takes mass from its neighbours. `before[i]` is particle `i`'s
+/// lumped mass on the last mesh (0 for an inserted one), `after[i]` on the
+/// new one. The particles whose mass changed (by more than 1e-12 of the
+/// larger) are the ones the change touched; they share each body's deficit
+/// as one velocity shift `Δv = (P_target − P)/Σ m_after`, which makes the
+/// momentum exact to round-off and leaves the rest of the cloud as it was.
+pub fn restore_momentum(p: &mut Particles, before: &[f64], after: &[f64], target: &[[f64; 2]]) {
+    let now = momentum(p, after, target.len());
+    let touched: Vec<bool> = before
+        .iter()
+        .zip(after)
+        .map(|(&b, &a)| (a - b).abs() > 1e-12 * a.abs().max(b.abs()))
+        .collect();
+    let mut touched_mass = vec![0.0; target.len()];
+    for ((&t, &m), &b) in touched.iter().zip(after).zip(&p.body) {
+        if t {
+            touched_mass[b as usize] += m;
+        }
+    }
+    for i in 0..p.len() {
+        let b = p.body[i] as usize;
+        if touched[i] && touched_mass[b] > 0.0 {
+            for c in 0..2 {
+                p.vel[i][c] += (target[b][c] - now[b][c]) / touched_mass[b];
+            }
+        }
+    }
 }
 
 /// Splits, at its midpoint, every boundary edge of `tris` (an edge of one
@@ -552,7 +640,7 @@ mod tests {
                 }
             })
             .collect();
-        let removed = coarsen(&mut p, &tris, &eta);
+        let removed = coarsen(&mut p, &tris, &eta).iter().filter(|&&k| !k).count();
         assert!(removed > 0);
         assert_eq!(p.len(), 81 - removed);
         assert!(p.id.iter().enumerate().all(|(k, id)| id.0 == k as u64));
@@ -586,7 +674,69 @@ mod tests {
             .into_iter()
             .chain([1.0])
             .collect::<Vec<_>>();
-        assert_eq!(coarsen(&mut p, &tris, &eta), 0);
+        assert!(coarsen(&mut p, &tris, &eta).iter().all(|&k| k));
         assert_eq!(p.len(), 81);
+    }
+
+    #[test]
+    fn lumped_masses_share_each_triangle_in_thirds() {
+        let (p, tris) = lattice(1.0);
+        let mass = lumped_masses(&p, &tris, &[2.0]);
+        let total: f64 = mass.iter().sum();
+        assert!((total - 2.0 * 4.0).abs() < 1e-14, "{total}");
+        // An interior vertex of this lattice is in six triangles of area 1/32.
+        assert!((mass[40] - 2.0 * 6.0 / 32.0 / 3.0).abs() < 1e-15);
+        // A corner with one triangle, one with two.
+        assert!((mass[0] - 2.0 * 2.0 / 32.0 / 3.0).abs() < 1e-15);
+        assert!((mass[8] - 2.0 / 32.0 / 3.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn removal_keeps_the_momentum_and_moves_only_the_neighbours() {
+        let (mut p, tris) = lattice(1.0);
+        for (v, x) in p.vel.iter_mut().zip(&p.pos) {
+            *v = [(3.0 * x[0]).sin() + x[1].powi(3), x[0] * (2.0 * x[1]).cos()];
+        }
+        let mass = lumped_masses(&p, &tris, &[2.0]);
+        let target = momentum(&p, &mass, 1);
+        // Remove the particle at (1, 1) and fill its hexagon with a fan
+        // from its right neighbour.
+        let gone = 40u64;
+        let mut new_tris: Vec<[u64; 3]> = tris
+            .iter()
+            .filter(|t| !t.contains(&gone))
+            .copied()
+            .collect();
+        new_tris.extend([[41, 50, 49], [41, 49, 39], [41, 39, 30], [41, 30, 31]]);
+        let renumber = |i: u64| if i > gone { i - 1 } else { i };
+        let new_tris: Vec<[u64; 3]> = new_tris.iter().map(|t| t.map(renumber)).collect();
+        let keep: Vec<bool> = (0..81).map(|i| i != gone).collect();
+        p.retain_renumbered(&keep);
+        let before: Vec<f64> = mass
+            .iter()
+            .zip(&keep)
+            .filter_map(|(&m, &k)| k.then_some(m))
+            .collect();
+        let after = lumped_masses(&p, &new_tris, &[2.0]);
+        let lost = momentum(&p, &after, 1)[0];
+        let deficit = [lost[0] - target[0][0], lost[1] - target[0][1]];
+        assert!(
+            deficit[0].hypot(deficit[1]) > 1e-4,
+            "nothing to restore: {deficit:?}"
+        );
+        let vel = p.vel.clone();
+        restore_momentum(&mut p, &before, &after, &target);
+        let now = momentum(&p, &after, 1)[0];
+        for c in 0..2 {
+            assert!(
+                (now[c] - target[0][c]).abs() < 1e-14,
+                "{now:?} vs {target:?}"
+            );
+        }
+        // Only the six neighbours of the removed particle moved.
+        let neighbours = [39, 41, 30, 31, 49, 50].map(|i| renumber(i) as usize);
+        for (i, (a, b)) in vel.iter().zip(&p.vel).enumerate() {
+            assert_eq!(a != b, neighbours.contains(&i), "particle {i}");
+        }
     }
 }

@@ -185,7 +185,7 @@ pub fn step<T>(
     let start = std::time::Instant::now();
     let mut solved = solve_step(ctx, state)?;
     if let Some(a) = &ctx.scene.adapt {
-        if ctx.scene.mode == crate::config::Mode::QuasiStatic && adapt::adapts(a, state.step + 1) {
+        if adapt::adapts(a, state.step + 1) {
             let first = start.elapsed().as_secs_f64();
             let (last, cycles) = adapt::cycles(ctx, state, solved, first, a)?;
             solved = last;

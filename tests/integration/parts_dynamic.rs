@@ -84,3 +84,37 @@ fn nonassociated_column_three_parts_match_one_part() {
         .unwrap();
     assert!(most > 1, "at most {most} solves a step");
 }
+
+/// The ψ = 0 column with `[adapt]` every 5 steps
+/// (tests/scenes/column_tiny_adapt.toml): the cloud grows where the
+/// collapse shears, the refined and coarsened clouds and every output are
+/// the same bytes on 3 parts as on 1, and the area changes by no more
+/// than 0.5 % beyond the unadapted column's.
+#[test]
+fn dynamic_adapt_is_independent_of_parts_and_keeps_the_area() {
+    let scene = "tests/scenes/column_tiny_adapt.toml";
+    let one = run_scene(scene, "adapt1", 1);
+    let three = run_scene(scene, "adapt3", 3);
+    assert_same_outputs(&one, &three);
+    assert_same_bytes(&one.join("adapt.csv"), &three.join("adapt.csv"));
+    let mut csv = csv::Reader::from_path(one.join("adapt.csv")).unwrap();
+    let particles: Vec<usize> = csv
+        .records()
+        .map(|r| r.unwrap()[2].parse().unwrap())
+        .collect();
+    assert!(
+        particles.last() > particles.first(),
+        "the cloud did not grow: {particles:?}"
+    );
+    let plain = run_scene(SCENE_PSI0, "adapt_plain", 1);
+    let drift = |d: &Path| {
+        let h = read_history(&d.join("history.csv"));
+        let (a, b) = (h.records[0].area, h.records.last().unwrap().area);
+        (b - a) / a
+    };
+    let (adapted, unadapted) = (drift(&one), drift(&plain));
+    assert!(
+        (adapted - unadapted).abs() <= 5e-3,
+        "area change {adapted} with [adapt], {unadapted} without"
+    );
+}
