@@ -72,6 +72,13 @@ pub struct Adapt {
     /// Most particles of the run (default 100,000).
     #[serde(default = "default_max_particles")]
     pub max_particles: usize,
+    /// Run `[adapt]` in a dynamic scene, which is not validated (default
+    /// false: a dynamic scene with `[adapt]` is refused). Its mechanics
+    /// hold — every body's momentum is kept across a change of cloud, and
+    /// the run is the same for any number of parts — but the adaptive
+    /// column runs out 2.4·L0 against 0.75–0.89 for uniform clouds.
+    #[serde(default)]
+    pub experimental: bool,
 }
 
 fn default_share() -> f64 {

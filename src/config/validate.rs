@@ -682,9 +682,21 @@ impl<'a> Checker<'a> {
         }
     }
 
-    /// `[adapt]`: a finest spacing below the bodies', a share in (0, 1],
-    /// bounded cycles and particles.
+    /// `[adapt]`: a quasi-static scene (a dynamic one only when marked
+    /// experimental), a finest spacing below the bodies', a share in
+    /// (0, 1], bounded cycles and particles.
     fn adapt(&mut self, s: &Scene, a: &super::Adapt) {
+        self.require(
+            s.mode == Mode::QuasiStatic || a.experimental,
+            "adapt",
+            || {
+                "adaptive resolution is validated in quasi-static scenes only: in a dynamic \
+                 one it keeps momentum and area, but the adaptive granular column runs out \
+                 2.4·L0 against 0.75–0.89 for uniform clouds"
+                    .into()
+            },
+            "set mode = \"quasi-static\", remove [adapt], or set adapt.experimental = true to run it anyway",
+        );
         let coarsest = s.bodies.iter().map(|b| b.spacing).fold(0.0, f64::max);
         let h = a.h_min;
         self.require(

@@ -108,6 +108,7 @@ const BAD: &[(&str, &str)] = &[
     ("velocity_nan", "bodies[0].velocity"),
     ("polygon_too_many_points", "bodies[0].shape.polygon.points"),
     ("moment_nan", "rigid_bodies[0].moment"),
+    ("adapt_dynamic", "adapt"),
 ];
 
 #[test]
