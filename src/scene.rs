@@ -74,9 +74,11 @@ pub struct Adapt {
     pub max_particles: usize,
     /// Run `[adapt]` in a dynamic scene, which is not validated (default
     /// false: a dynamic scene with `[adapt]` is refused). Its mechanics
-    /// hold — every body's momentum is kept across a change of cloud, and
-    /// the run is the same for any number of parts — but the adaptive
-    /// column runs out 2.4·L0 against 0.75–0.89 for uniform clouds.
+    /// hold — every body's momentum is kept across a change of cloud, the
+    /// area too, and the run is the same for any number of parts — but the
+    /// adaptive column (h = 0.01 refined to 0.005) runs out 0.98·L0 with
+    /// its 95 % front at 0.64, against 0.89 and 0.55 on the uniform
+    /// h = 0.005 cloud.
     #[serde(default)]
     pub experimental: bool,
 }

@@ -691,8 +691,8 @@ impl<'a> Checker<'a> {
             "adapt",
             || {
                 "adaptive resolution is validated in quasi-static scenes only: in a dynamic \
-                 one it keeps momentum and area, but the adaptive granular column runs out \
-                 2.4·L0 against 0.75–0.89 for uniform clouds"
+                 one it keeps momentum and area, but the adaptive granular column's 95 % \
+                 front lies 16 % beyond that of a uniform cloud at its finest spacing"
                     .into()
             },
             "set mode = \"quasi-static\", remove [adapt], or set adapt.experimental = true to run it anyway",

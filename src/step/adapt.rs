@@ -52,7 +52,13 @@
 //! start, so the cloud's momentum must survive the change: before the
 //! re-solve the new cloud is meshed, and the particles whose lumped mass
 //! changed share each body's deficit as one velocity shift
-//! ([`restore_momentum`]; docs/design.md §11, item 9).
+//! ([`restore_momentum`]; docs/design.md §11, item 9). There a new
+//! particle's yardstick is its own spacing (half its edge, at least
+//! `h_min`), but no less than half its parents': a flow stretches the
+//! refined cloud, and judged by its parents' spacing a refined zone kept
+//! triangles across gaps twice its own spacing wide (the adaptive column
+//! gained 9 % of area and ran out 2.41·L0; with its own yardstick, +0.17 %
+//! and 0.98).
 
 use super::{solve_step, Context, Solved};
 use crate::error::Error;
@@ -121,6 +127,7 @@ pub fn cycles(
             level,
             adapt,
             ctx.scene.mesh.jitter,
+            ctx.scene.mode == Mode::Dynamic,
         );
         if level.is_none() && cut > 0.0 && total > 0.0 {
             learned = cut / total;
@@ -178,6 +185,7 @@ pub fn refine(
     level: Option<f64>,
     adapt: &Adapt,
     jitter: f64,
+    own_yardstick: bool,
 ) -> (usize, f64) {
     let refinable = |t: [u64; 3]| {
         sides(t)
@@ -212,10 +220,18 @@ pub fn refine(
     let first = p.len();
     let mut mids = BTreeMap::new();
     for (a, b) in edges.into_iter().take(room) {
-        mids.insert((a, b), split(p, a, b, adapt.h_min, jitter));
+        mids.insert((a, b), split(p, a, b, adapt.h_min, jitter, own_yardstick));
     }
     let marked = mids.len();
-    let guards = guard_boundary(p, tris, &mut mids, first, adapt.h_min, jitter);
+    let guards = guard_boundary(
+        p,
+        tris,
+        &mut mids,
+        first,
+        adapt.h_min,
+        jitter,
+        own_yardstick,
+    );
     (marked + guards, cut)
 }
 
@@ -388,6 +404,7 @@ fn guard_boundary(
     first: usize,
     h_min: f64,
     jitter: f64,
+    own_yardstick: bool,
 ) -> usize {
     let mut segments: Vec<(u64, u64)> = boundary_edges(tris)
         .into_iter()
@@ -437,7 +454,7 @@ fn guard_boundary(
             })
             .collect();
         for &(a, b) in &encroached {
-            mids.insert((a, b), split(p, a, b, h_min, jitter));
+            mids.insert((a, b), split(p, a, b, h_min, jitter, own_yardstick));
             added += 1;
         }
         segments = encroached;
@@ -448,13 +465,20 @@ fn guard_boundary(
 /// Adds a particle on the segment between particles `a` and `b`: at its
 /// midpoint moved along it by up to `jitter·h` (`h` half its length, at
 /// least `h_min`), with the mean of their velocity, lagged mean stress and
-/// plastic strain, the body of `a`, and the smaller of their spacings as
-/// its yardstick. Returns its id.
-fn split(p: &mut Particles, a: u64, b: u64, h_min: f64, jitter: f64) -> u64 {
+/// plastic strain, the body of `a`, and as its yardstick the smaller of
+/// their spacings `s` — or, with `own_yardstick` (dynamic scenes), its own
+/// spacing `h`, but no less than `s/2` (see the module docs). Returns its
+/// id.
+fn split(p: &mut Particles, a: u64, b: u64, h_min: f64, jitter: f64, own_yardstick: bool) -> u64 {
     let (ia, ib) = (a as usize, b as usize);
     let l = len(&p.pos, a, b);
     let h = (0.5 * l).max(h_min);
-    let yardstick = p.spacing[ia].min(p.spacing[ib]);
+    let parents = p.spacing[ia].min(p.spacing[ib]);
+    let yardstick = if own_yardstick {
+        h.max(0.5 * parents)
+    } else {
+        parents
+    };
     let mid = |u: [f64; 2], v: [f64; 2]| [0.5 * (u[0] + v[0]), 0.5 * (u[1] + v[1])];
     let id = ParticleId(p.len() as u64);
     let m = mid(p.pos[ia], p.pos[ib]);
@@ -573,7 +597,10 @@ mod tests {
         pos.push([0.5, 0.1]);
         let mut p = particles(&pos);
         let mut mids = BTreeMap::new();
-        assert_eq!(guard_boundary(&mut p, &tris, &mut mids, 4, 1e-3, 0.0), 1);
+        assert_eq!(
+            guard_boundary(&mut p, &tris, &mut mids, 4, 1e-3, 0.0, false),
+            1
+        );
         assert_eq!(p.pos[5], [0.5, 0.0]);
         assert_eq!(mids.get(&(0, 1)), Some(&5));
         // Far from every boundary edge: nothing to split.
@@ -581,7 +608,7 @@ mod tests {
         pos.push([0.5, 0.5]);
         let mut p = particles(&pos);
         assert_eq!(
-            guard_boundary(&mut p, &tris, &mut BTreeMap::new(), 4, 1e-3, 0.0),
+            guard_boundary(&mut p, &tris, &mut BTreeMap::new(), 4, 1e-3, 0.0, false),
             0
         );
         assert_eq!(p.len(), 5);
@@ -597,7 +624,7 @@ mod tests {
         pos.push([0.3, 0.05]);
         let mut p = particles(&pos);
         let mut mids = BTreeMap::new();
-        let added = guard_boundary(&mut p, &tris, &mut mids, 4, 1e-3, 0.0);
+        let added = guard_boundary(&mut p, &tris, &mut mids, 4, 1e-3, 0.0, false);
         assert_eq!(added, 4, "{:?}", &p.pos[5..]);
         let want = [[0.5, 0.0], [0.25, 0.0], [0.375, 0.0], [0.3125, 0.0]];
         assert_eq!(&p.pos[5..], &want);

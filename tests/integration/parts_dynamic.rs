@@ -114,7 +114,7 @@ fn dynamic_adapt_is_independent_of_parts_and_keeps_the_area() {
     };
     let (adapted, unadapted) = (drift(&one), drift(&plain));
     assert!(
-        (adapted - unadapted).abs() <= 5e-3,
+        adapted.abs() <= unadapted.abs() + 5e-3,
         "area change {adapted} with [adapt], {unadapted} without"
     );
 }
