@@ -247,8 +247,9 @@ pub const ACTIVE_SHARE: f64 = 0.99;
 pub const OVER_RESOLVED: f64 = 0.75;
 
 /// Removes the particles the mechanism no longer needs and renumbers the
-/// rest; returns which of the particles it was given it kept. A particle of `tris` (the mesh the
-/// indicator `eta` was computed on, whose ids are the first particles')
+/// rest; returns which of the particles it was given it kept. A particle
+/// of `tris` (the mesh the indicator `eta` was computed on, whose ids are
+/// the first particles')
 /// goes when it is interior (on no boundary edge), every element round it
 /// is quiet (outside the [`ACTIVE_SHARE`] of the indicator), and every edge from it is shorter than
 /// `OVER_RESOLVED` times its nominal spacing; of two neighbours only the
