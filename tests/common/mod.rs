@@ -93,6 +93,20 @@ pub fn read_summary(dir: &Path) -> Summary {
     serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
+/// The rows of a run's adapt.csv in `dir`: each solve's particles and
+/// objective, in order.
+pub fn read_adapt(dir: &Path) -> Vec<(usize, f64)> {
+    let path = dir.join("adapt.csv");
+    let mut csv =
+        csv::Reader::from_path(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    csv.records()
+        .map(|r| {
+            let r = r.unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            (r[2].parse().unwrap(), r[3].parse().unwrap())
+        })
+        .collect()
+}
+
 /// The step records of a history.csv.
 pub fn read_history(path: &Path) -> pfem::output::HistoryFile {
     pfem::output::HistoryFile::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))

@@ -97,11 +97,7 @@ fn dynamic_adapt_is_independent_of_parts_and_keeps_the_area() {
     let three = run_scene(scene, "adapt3", 3);
     assert_same_outputs(&one, &three);
     assert_same_bytes(&one.join("adapt.csv"), &three.join("adapt.csv"));
-    let mut csv = csv::Reader::from_path(one.join("adapt.csv")).unwrap();
-    let particles: Vec<usize> = csv
-        .records()
-        .map(|r| r.unwrap()[2].parse().unwrap())
-        .collect();
+    let particles: Vec<usize> = read_adapt(&one).iter().map(|r| r.0).collect();
     assert!(
         particles.last() > particles.first(),
         "the cloud did not grow: {particles:?}"

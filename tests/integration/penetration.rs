@@ -367,11 +367,7 @@ fn adaptive_penetration_coarsens_behind_the_mechanism_and_keeps_its_area() {
             "{file} differs between 2 parts and 1"
         );
     }
-    let mut csv = csv::Reader::from_path(one.join("adapt.csv")).unwrap();
-    let particles: Vec<usize> = csv
-        .records()
-        .map(|r| r.unwrap()[2].parse().unwrap())
-        .collect();
+    let particles: Vec<usize> = read_adapt(&one).iter().map(|r| r.0).collect();
     assert!(
         particles.windows(2).any(|w| w[1] < w[0]),
         "no cycle removed particles: {particles:?}"

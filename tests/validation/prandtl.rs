@@ -14,7 +14,7 @@
 //! How the Tresca error falls with the spacing is `convergence.rs`.
 
 use crate::common::reference::reference;
-use crate::common::{fresh_dir, run_in_process};
+use crate::common::{fresh_dir, read_adapt, run_in_process};
 use pfem::config::Scene;
 use pfem::report::Summary;
 use std::path::{Path, PathBuf};
@@ -217,14 +217,7 @@ fn adaptive_tresca_from_a_uniform_cloud_within_a_tenth_of_a_percent() {
     let err = (n - exact) / exact;
     println!("adaptive Tresca N_c = {n:.5} (error {:+.3} %)", 100.0 * err);
     assert!(err.abs() < 1e-3, "N_c = {n}: error {:.3} %", 100.0 * err);
-    let mut csv = csv::Reader::from_path(out.join("adapt.csv")).unwrap();
-    let rows: Vec<(usize, f64)> = csv
-        .records()
-        .map(|r| {
-            let r = r.unwrap();
-            (r[2].parse().unwrap(), r[3].parse().unwrap())
-        })
-        .collect();
+    let rows = read_adapt(&out);
     assert!(rows.len() >= 3, "{rows:?}");
     let first = rows[0].1 / exact - 1.0;
     assert!(
