@@ -78,7 +78,8 @@ pub struct Cycle {
     pub particles: usize,
     /// The solve's objective.
     pub objective: f64,
-    /// Wall seconds of the solve (remesh, assembly, solve).
+    /// Wall seconds of the solve (remesh, assembly, solve; in a dynamic
+    /// scene also the mesh its momentum is restored on).
     pub seconds: f64,
 }
 
@@ -107,16 +108,20 @@ pub fn cycles(
         seconds: first_seconds,
     }];
     let mut learned = 0.0;
+    let dynamic = ctx.scene.mode == Mode::Dynamic;
     let density: Vec<f64> = ctx.forms.iter().map(|f| f.density).collect();
     for _ in 0..adapt.cycles {
         let tris = &solved.mesh.triangles;
         if solved.fields.dissipation.len() != tris.len() {
             break;
         }
-        // Each body's momentum on the cloud the step started with, which
-        // the adapted cloud must carry too (dynamic mode).
-        let mass = lumped_masses(&state.particles, tris, &density);
-        let target = momentum(&state.particles, &mass, density.len());
+        // Dynamic mode: the lumped masses and each body's momentum on the
+        // cloud the step started with, which the adapted cloud must carry.
+        let start_momentum = dynamic.then(|| {
+            let mass = lumped_masses(&state.particles, tris, &density);
+            let target = momentum(&state.particles, &mass, density.len());
+            (mass, target)
+        });
         let eta = indicator(&state.particles.pos, tris, &solved.fields.dissipation);
         let total: f64 = solved.fields.dissipation.iter().sum();
         let level = (state.adapt_level > 0.0).then_some(state.adapt_level * total);
@@ -127,7 +132,7 @@ pub fn cycles(
             level,
             adapt,
             ctx.scene.mesh.jitter,
-            ctx.scene.mode == Mode::Dynamic,
+            dynamic,
         );
         if level.is_none() && cut > 0.0 && total > 0.0 {
             learned = cut / total;
@@ -141,7 +146,8 @@ pub fn cycles(
         }
         // The last step's triangles (alpha-shape memory) name the old cloud.
         state.mesh.clear();
-        if ctx.scene.mode == Mode::Dynamic {
+        let start = Instant::now();
+        if let Some((mass, target)) = &start_momentum {
             // Mass before, by the particles' new indices (0: inserted).
             let before: Vec<f64> = mass
                 .iter()
@@ -152,9 +158,8 @@ pub fn cycles(
                 .collect();
             let next = super::remesh(ctx, state, super::partition(ctx, state));
             let after = lumped_masses(&state.particles, &next.triangles, &density);
-            restore_momentum(&mut state.particles, &before, &after, &target);
+            restore_momentum(&mut state.particles, &before, &after, target);
         }
-        let start = Instant::now();
         let next = solve_step(ctx, state)?;
         let (before, after) = (solved.fields.objective, next.fields.objective);
         cycles.push(Cycle {
