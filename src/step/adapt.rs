@@ -156,6 +156,8 @@ pub fn cycles(
                 .zip(&keep)
                 .filter_map(|(m, &k)| k.then_some(m))
                 .collect();
+            // The new cloud's triangles. The re-solve meshes it again: its
+            // elements carry the start-of-step velocities this shift changes.
             let next = super::remesh(ctx, state, super::partition(ctx, state));
             let after = lumped_masses(&state.particles, &next.triangles, &density);
             restore_momentum(&mut state.particles, &before, &after, target);
