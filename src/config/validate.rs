@@ -715,7 +715,7 @@ impl<'a> Checker<'a> {
             share.is_finite() && share > 0.0 && share <= 1.0,
             "adapt.share",
             || format!("share is a fraction of the dissipation in (0, 1], got {share:?}"),
-            "use share = 0.5 (the default)",
+            "use share = 0.3 (the default)",
         );
         self.require(
             (1..=50).contains(&a.cycles),
