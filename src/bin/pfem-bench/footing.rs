@@ -1,8 +1,8 @@
 //! `pfem-bench footing`.
 
-use crate::common::{create_dir, run_scene, write_file};
+use crate::common::{create_dir, run_scene, runs_dir, write_file, write_table};
 use crate::table::Markdown;
-use pfem::config::{ElementKind, Refinement, Scene};
+use pfem::config::{ElementKind, Fill, Refinement, Scene};
 use pfem::output::{line_chart, Curve};
 use std::path::{Path, PathBuf};
 
@@ -12,7 +12,9 @@ use std::path::{Path, PathBuf};
 /// and T6 elements on uniform and graded clouds at several resolutions,
 /// and for T6 from a uniform cloud with `[adapt]` stopped after 0, 1, …
 /// cycles (the whole run's wall time, all its cycles). Prints the table;
-/// writes OUT/footing_tresca.csv and OUT/footing_tresca.png.
+/// writes OUT/footing_tresca.csv and OUT/footing_tresca.png. With
+/// `--seeds K` it also runs the adaptive scene to its own stop on the
+/// lattice and on K random clouds, and writes OUT/footing_tresca_seeds.md.
 #[derive(clap::Args)]
 pub struct Args {
     /// Base scene.
@@ -28,6 +30,14 @@ pub struct Args {
     /// Most adaptive cycles.
     #[arg(long, default_value_t = 9)]
     cycles: u32,
+    /// Also run the adaptive scene to its own stop from random clouds
+    /// (`mesh.fill = "poisson"`) with seeds 1 … K, beside its lattice: how
+    /// far the stop lands from 2 + π when the cloud is not a lattice.
+    #[arg(long, default_value_t = 0)]
+    seeds: u64,
+    /// The adaptive tolerance of the `--seeds` runs (default: the scene's).
+    #[arg(long)]
+    seed_tolerance: Option<f64>,
 }
 
 #[derive(Clone, Copy, PartialEq)]
@@ -236,7 +246,85 @@ pub fn run(args: &Args, out: &Path) -> Result<(), pfem::Error> {
         true,
     )?;
     println!("wrote {} and {}", csv_path.display(), png.display());
+    if args.seeds > 0 {
+        seeds(args, &adaptive, out)?;
+    }
     Ok(())
+}
+
+/// The adaptive scene to its own stop on its lattice and on random clouds
+/// with seeds 1 … `args.seeds`: each cycle's error, where it stopped, the
+/// wall time.
+fn seeds(args: &Args, adaptive: &Scene, out: &Path) -> Result<(), pfem::Error> {
+    let exact = 2.0 + std::f64::consts::PI;
+    let mut table = Markdown::new(&[
+        "cloud",
+        "cycles",
+        "particles at the stop",
+        "N_c error at the stop %",
+        "wall s",
+        "error % of each cycle (particles)",
+    ]);
+    for seed in 0..=args.seeds {
+        let mut s = adaptive.clone();
+        s.output.vtk = false;
+        if seed > 0 {
+            s.mesh.fill = Fill::Poisson;
+            s.mesh.seed = seed;
+        }
+        if let (Some(t), Some(a)) = (args.seed_tolerance, s.adapt.as_mut()) {
+            a.tolerance = t;
+        }
+        let (result, wall) = run_scene(out, &s, &args.adaptive);
+        result?;
+        let path = runs_dir(out).join("adapt.csv");
+        let mut reader = csv::Reader::from_path(&path).map_err(|e| csv_err(&path, e))?;
+        let mut errors = Vec::new();
+        for r in reader.records() {
+            let r = r.map_err(|e| csv_err(&path, e))?;
+            let n: usize = r[2].parse().unwrap_or(0);
+            let nc: f64 = r[3].parse().unwrap_or(f64::NAN);
+            errors.push((n, 100.0 * (nc - exact) / exact));
+        }
+        let Some(&(n, e)) = errors.last() else {
+            continue;
+        };
+        let each: Vec<String> = errors
+            .iter()
+            .map(|(n, e)| format!("{e:+.2} ({n})"))
+            .collect();
+        table.row(&[
+            if seed == 0 {
+                "lattice".into()
+            } else {
+                format!("poisson, seed {seed}")
+            },
+            (errors.len() - 1).to_string(),
+            n.to_string(),
+            format!("{e:+.3}"),
+            format!("{wall:.2}"),
+            each.join(", "),
+        ]);
+        eprint!(".");
+    }
+    eprintln!();
+    let tol = args
+        .seed_tolerance
+        .or(adaptive.adapt.as_ref().map(|a| a.tolerance))
+        .unwrap_or(f64::NAN);
+    let text = format!(
+        "{} to its stop (adapt.tolerance = {tol:e}):\n\n{table}",
+        args.adaptive.display()
+    );
+    println!("{text}");
+    let md = write_table(out, "footing_tresca_seeds", &text)?;
+    println!("wrote {}", md.display());
+    Ok(())
+}
+
+/// An adapt.csv that does not read.
+fn csv_err(path: &Path, e: csv::Error) -> pfem::Error {
+    crate::common::io_err(path)(std::io::Error::new(std::io::ErrorKind::InvalidData, e))
 }
 
 /// The scene of case `c` and the file it stands for.
