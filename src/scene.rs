@@ -76,8 +76,8 @@ pub struct Adapt {
     /// false: a dynamic scene with `[adapt]` is refused). Its mechanics
     /// hold — every body's momentum is kept across a change of cloud, the
     /// area too, and the run is the same for any number of parts — but the
-    /// adaptive column (h = 0.01 refined to 0.005) runs out 0.98·L0 with
-    /// its 95 % front at 0.64 at Δt = 2 ms (0.77 and 0.53 at 1 ms), against
+    /// adaptive column (h = 0.01 refined to 0.005) runs out 0.93·L0 with
+    /// its 95 % front at 0.62 at Δt = 2 ms (0.80 and 0.53 at 1 ms), against
     /// 0.89 and 0.55 (0.82 and 0.51) on the uniform h = 0.005 cloud.
     #[serde(default)]
     pub experimental: bool,

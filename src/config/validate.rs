@@ -692,8 +692,8 @@ impl<'a> Checker<'a> {
             || {
                 "adaptive resolution is validated in quasi-static scenes only: in a dynamic \
                  one it keeps momentum and area, but the adaptive granular column's runout \
-                 and 95 % front lie 5–16 % from a uniform cloud's at its finest spacing, \
-                 and move by 21 % between Δt = 2 and 1 ms"
+                 and 95 % front lie 4–13 % from a uniform cloud's at its finest spacing, \
+                 and move by 16 % between Δt = 2 and 1 ms"
                     .into()
             },
             "set mode = \"quasi-static\", remove [adapt], or set adapt.experimental = true to run it anyway",

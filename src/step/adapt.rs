@@ -54,11 +54,12 @@
 //! changed share each body's deficit as one velocity shift
 //! ([`restore_momentum`]; docs/design.md §11, item 9). There a new
 //! particle's yardstick is its own spacing (half its edge, at least
-//! `h_min`), but no less than half its parents': a flow stretches the
-//! refined cloud, and judged by its parents' spacing a refined zone kept
-//! triangles across gaps twice its own spacing wide (the adaptive column
-//! gained 9 % of area and ran out 2.41·L0; with its own yardstick, +0.17 %
-//! and 0.98).
+//! `h_min`), but no less than half its parents' and no more than theirs:
+//! a flow stretches the refined cloud, and judged by its parents' spacing
+//! a refined zone kept triangles across gaps twice its own spacing wide
+//! (the adaptive column gained 9 % of area and ran out 2.41·L0; with its
+//! own yardstick, +0.17 % and 0.98). A particle put into a stretched edge
+//! does not reach further than its parents (+0.01 % and 0.93).
 
 use super::{solve_step, Context, Solved};
 use crate::error::Error;
@@ -475,15 +476,15 @@ fn guard_boundary(
 /// least `h_min`), with the mean of their velocity, lagged mean stress and
 /// plastic strain, the body of `a`, and as its yardstick the smaller of
 /// their spacings `s` — or, with `own_yardstick` (dynamic scenes), its own
-/// spacing `h`, but no less than `s/2` (see the module docs). Returns its
-/// id.
+/// spacing `h`, but no less than `s/2` and no more than `s` (see the
+/// module docs). Returns its id.
 fn split(p: &mut Particles, a: u64, b: u64, h_min: f64, jitter: f64, own_yardstick: bool) -> u64 {
     let (ia, ib) = (a as usize, b as usize);
     let l = len(&p.pos, a, b);
     let h = (0.5 * l).max(h_min);
     let parents = p.spacing[ia].min(p.spacing[ib]);
     let yardstick = if own_yardstick {
-        h.max(0.5 * parents)
+        h.clamp(0.5 * parents, parents)
     } else {
         parents
     };
@@ -595,6 +596,25 @@ mod tests {
             p.push(ParticleId(i as u64), x, [0.0; 2], 0, 1.0);
         }
         p
+    }
+
+    #[test]
+    fn a_new_particles_yardstick_lies_between_half_its_parents_and_theirs() {
+        // Parents of spacing 0.01 at distance `l`: the yardstick of the
+        // midpoint in a dynamic scene is l/2 clamped to [0.005, 0.01]; in a
+        // quasi-static one it is the parents' 0.01.
+        for (l, want) in [(0.01, 0.005), (0.014, 0.007), (0.03, 0.01), (0.004, 0.005)] {
+            for (own, want) in [(true, want), (false, 0.01)] {
+                let mut p = particles(&[[0.0, 0.0], [l, 0.0]]);
+                p.spacing = vec![0.01, 0.01];
+                let id = split(&mut p, 0, 1, 1e-4, 0.0, own);
+                let got = p.spacing[id as usize];
+                assert!(
+                    (got - want).abs() < 1e-15,
+                    "l = {l}, own = {own}: {got} vs {want}"
+                );
+            }
+        }
     }
 
     #[test]
