@@ -303,6 +303,23 @@ fn write_adapt_csv(path: &Path, rows: &[(usize, usize, usize, f64)]) -> Result<(
     crate::output::write_bytes_atomic(path, &bytes).map_err(Error::from)
 }
 
+/// The rows of an adapt.csv that [`write_adapt_csv`] wrote: step, cycle,
+/// particles, objective, in order.
+///
+/// # Errors
+/// [`Error::Io`] if the file does not read or a row does not parse.
+pub fn read_adapt_csv(path: &Path) -> Result<Vec<(usize, usize, usize, f64)>, Error> {
+    let csv_err = |e: csv::Error| Error::Io {
+        path: path.to_path_buf(),
+        source: std::io::Error::other(e),
+    };
+    csv::Reader::from_path(path)
+        .map_err(csv_err)?
+        .deserialize()
+        .map(|r| r.map_err(csv_err))
+        .collect()
+}
+
 /// The summary as JSON with its keys sorted (the form summary.json has).
 pub fn summary_value(summary: &Summary) -> serde_json::Value {
     serde_json::to_value(summary).expect("a summary serialises")
@@ -380,4 +397,20 @@ fn write_timings(
     let value = serde_json::to_value(&t).expect("timings serialise");
     write_json_atomic(&opts.out.join("timings.json"), &value)?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{read_adapt_csv, write_adapt_csv};
+
+    #[test]
+    fn adapt_csv_reads_back_the_rows_written() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("adapt.csv");
+        let rows = vec![(1, 0, 252, 5.512522056500239), (1, 1, 282, -0.1)];
+        write_adapt_csv(&path, &rows).unwrap();
+        assert_eq!(read_adapt_csv(&path).unwrap(), rows);
+        std::fs::write(&path, "step,cycle,particles,objective\n1,0,x,5.5\n").unwrap();
+        assert!(read_adapt_csv(&path).is_err());
+    }
 }

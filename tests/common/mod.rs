@@ -97,13 +97,10 @@ pub fn read_summary(dir: &Path) -> Summary {
 /// objective, in order.
 pub fn read_adapt(dir: &Path) -> Vec<(usize, f64)> {
     let path = dir.join("adapt.csv");
-    let mut csv =
-        csv::Reader::from_path(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    csv.records()
-        .map(|r| {
-            let r = r.unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-            (r[2].parse().unwrap(), r[3].parse().unwrap())
-        })
+    pfem::driver::read_adapt_csv(&path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+        .into_iter()
+        .map(|(_, _, n, objective)| (n, objective))
         .collect()
 }
 

@@ -277,15 +277,11 @@ fn seeds(args: &Args, adaptive: &Scene, out: &Path) -> Result<(), pfem::Error> {
         }
         let (result, wall) = run_scene(out, &s, &args.adaptive);
         result?;
-        let path = runs_dir(out).join("adapt.csv");
-        let mut reader = csv::Reader::from_path(&path).map_err(|e| csv_err(&path, e))?;
-        let mut errors = Vec::new();
-        for r in reader.records() {
-            let r = r.map_err(|e| csv_err(&path, e))?;
-            let n: usize = r[2].parse().unwrap_or(0);
-            let nc: f64 = r[3].parse().unwrap_or(f64::NAN);
-            errors.push((n, 100.0 * (nc - exact) / exact));
-        }
+        let errors: Vec<(usize, f64)> =
+            pfem::driver::read_adapt_csv(&runs_dir(out).join("adapt.csv"))?
+                .into_iter()
+                .map(|(_, _, n, nc)| (n, 100.0 * (nc - exact) / exact))
+                .collect();
         let Some(&(n, e)) = errors.last() else {
             continue;
         };
@@ -320,11 +316,6 @@ fn seeds(args: &Args, adaptive: &Scene, out: &Path) -> Result<(), pfem::Error> {
     let md = write_table(out, "footing_tresca_seeds", &text)?;
     println!("wrote {}", md.display());
     Ok(())
-}
-
-/// An adapt.csv that does not read.
-fn csv_err(path: &Path, e: csv::Error) -> pfem::Error {
-    crate::common::io_err(path)(std::io::Error::new(std::io::ErrorKind::InvalidData, e))
 }
 
 /// The scene of case `c` and the file it stands for.
