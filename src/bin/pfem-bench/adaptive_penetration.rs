@@ -50,14 +50,14 @@ pub fn run(args: &Args, out: &Path) -> Result<(), pfem::Error> {
     create_dir(out)?;
     let exact = 2.0 + std::f64::consts::PI;
     let mut runs = Vec::new();
-    for (label, path) in [
-        ("zoned", &args.zoned),
-        ("zoned, shifted", &args.zoned),
-        ("adaptive", &args.adaptive),
+    for (label, path, shifted) in [
+        ("zoned", &args.zoned, false),
+        ("zoned, shifted", &args.zoned, true),
+        ("adaptive", &args.adaptive, false),
     ] {
         let mut scene = Scene::load(path)?;
         scene.output.vtk = false;
-        if label == "zoned, shifted" {
+        if shifted {
             shift_beside(&mut scene, "footing");
         }
         if let Some(n) = args.steps {
