@@ -16,9 +16,11 @@
 //! `Ē = ∫ B dΩ` (T3: one constant-stress point). In Clarabel's form
 //! `A x + s = b` the rows read `A = −[G Ē_k, H]`, `b = 0`.
 
+pub mod contact;
 mod element;
 mod material;
 
+pub use contact::*;
 pub use element::*;
 pub use material::*;
 

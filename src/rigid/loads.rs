@@ -1,23 +1,10 @@
-//! What the solved program says of the rigid bodies: the soil's forces and
-//! moments on them, their solved motion, and their terms of the step's
-//! energy budget.
+//! What a solved step says of the rigid bodies as mechanics: the resultant
+//! load of contact forces on each body, and the bodies' terms of the step's
+//! energy budget. The forces themselves come from the program's multipliers
+//! ([`crate::assembly::contact`]).
 
-use super::*;
-
-/// Force of the soil on each rigid body from the contact multipliers
-/// (`z_of(key)` returns the multipliers of a row group of the solved program).
-pub fn body_forces(
-    contacts: &[Contact],
-    bodies: &[Rigid],
-    dt: f64,
-    z_of: &dyn Fn(RowKey) -> Option<Vec<f64>>,
-) -> Vec<[f64; 2]> {
-    let p = soil_contact_forces(contacts, bodies, dt, z_of);
-    body_loads(contacts, bodies, &p)
-        .into_iter()
-        .map(|l| l.force)
-        .collect()
-}
+use super::{Contact, Motion, Rigid};
+use crate::mesh::NodeKey;
 
 /// The force and moment of the soil on a rigid body.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -42,30 +29,6 @@ pub fn body_loads(contacts: &[Contact], bodies: &[Rigid], p: &[[f64; 2]]) -> Vec
     }
     out
 }
-
-/// Force on the soil node of each contact, `p = Σ_r z_r G_r`, from the
-/// multipliers of the solved program.
-pub fn soil_contact_forces(
-    contacts: &[Contact],
-    bodies: &[Rigid],
-    dt: f64,
-    z_of: &dyn Fn(RowKey) -> Option<Vec<f64>>,
-) -> Vec<[f64; 2]> {
-    let mut out = Vec::with_capacity(contacts.len());
-    for c in contacts {
-        let rows = rows_of(c, &bodies[c.body as usize], dt);
-        let mut z = Vec::with_capacity(rows.rows);
-        for sub in 0..rows.n_cones {
-            z.extend(z_of(RowKey::Contact(c.node, c.body, sub as u8)).unwrap_or_default());
-        }
-        z.resize(rows.rows, 0.0);
-        let mut p = [0.0; 2];
-        contact_force::<D2>(&rows, &z, &mut p);
-        out.push(p);
-    }
-    out
-}
-
 /// A rigid body's motion over a step and the moment of the soil on it.
 #[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct BodyStep {
@@ -76,31 +39,6 @@ pub struct BodyStep {
     /// Moment of the soil about the reference point.
     pub moment: f64,
 }
-
-/// Each body's velocity over the step: a free body's from its solved
-/// columns (`x(key)`; a body absent from the program keeps its velocity),
-/// a prescribed body's as driven. Moments are left zero.
-pub fn body_steps(bodies: &[Rigid], x: &dyn Fn(ColKey) -> Option<f64>) -> Vec<BodyStep> {
-    bodies
-        .iter()
-        .enumerate()
-        .map(|(b, r)| {
-            if !r.is_free() {
-                return BodyStep {
-                    velocity: r.velocity,
-                    ..Default::default()
-                };
-            }
-            let c = |k: u8, old: f64| x(ColKey::Body(b as u32, k)).unwrap_or(old);
-            BodyStep {
-                velocity: [c(0, r.velocity[0]), c(1, r.velocity[1])],
-                omega: c(2, r.omega),
-                moment: 0.0,
-            }
-        })
-        .collect()
-}
-
 /// Adds the rigid bodies' terms to a step's energy budget: free bodies'
 /// inertia, weight and applied loads; prescribed bodies' power on the soil;
 /// and the contact dissipation `−Σ p·(v − V − ω × r)` (`p` the force on the

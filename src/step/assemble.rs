@@ -4,11 +4,12 @@
 
 use super::remesh::Mesh;
 use super::Context;
+use crate::assembly::assemble_contacts;
 use crate::assembly::{assemble_elements, element_objective, ColTerm, PartAssembly, StepParams};
 use crate::config::{ElementKind, Mode};
 use crate::parallel;
 use crate::program::ConicProgram;
-use crate::rigid::{assemble_contacts, detect, Contact};
+use crate::rigid::{detect, Contact};
 use crate::state::State;
 use crate::with_element;
 use rayon::prelude::*;
@@ -60,7 +61,7 @@ pub fn assemble(ctx: &Context, state: &State, mesh: &Mesh, dt: f64, pressure: &[
     let mut others = vec![assemble_contacts(&contacts, rigid, dt)];
     if ctx.comm.is_root() {
         // Free bodies' own inertia and load terms: once, not once per rank.
-        others.push(crate::rigid::assemble_free_bodies(rigid, dt));
+        others.push(crate::assembly::assemble_free_bodies(rigid, dt));
     }
     let fixed: Vec<ColTerm> = others.iter().flat_map(|a| a.cols.iter().copied()).collect();
     assemblies.extend(others);

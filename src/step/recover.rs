@@ -6,13 +6,14 @@
 use super::assemble::Assembled;
 use super::remesh::Mesh;
 use super::Context;
+use crate::assembly::{body_steps, soil_contact_forces};
 use crate::assembly::{ColKey, MaterialForm, RowKey, VelocityElement, OPS_LEN};
 use crate::config::Mode;
 use crate::energy::EnergyBudget;
 use crate::mesh::Element;
 use crate::mesh::NodeKey;
 use crate::parallel;
-use crate::rigid::{body_energy, body_loads, body_steps, soil_contact_forces, BodyStep};
+use crate::rigid::{body_energy, body_loads, BodyStep};
 use crate::solve::{Accuracy, Solution};
 use crate::state::State;
 use crate::with_element;
