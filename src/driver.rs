@@ -4,8 +4,11 @@
 //! written of it is [`recorder::Recorder`]'s.
 
 mod charts;
+mod checkpoint;
 mod frame;
 mod recorder;
+
+pub use checkpoint::{refusal, scene_digest, Checkpoint, CHECKPOINT_FORMAT};
 
 use crate::config::Scene;
 use crate::error::Error;
@@ -31,135 +34,22 @@ pub struct RunOptions {
     pub resume: bool,
 }
 
-/// Version of the checkpoint format; a checkpoint of another is refused.
-pub const CHECKPOINT_FORMAT: u32 = 2;
-
-/// A checkpoint: everything a resumed run needs to continue bit for bit.
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Checkpoint {
-    /// [`CHECKPOINT_FORMAT`] of the run that wrote it.
-    pub format: u32,
-    /// [`scene_digest`] of the scene it was written for.
-    pub scene: String,
-    /// The state after `state.step` steps.
-    pub state: State,
-    /// The accumulated figures.
-    pub acc: Accumulated,
-}
-
-/// SHA-256 of what a scene's results depend on: the scene as parsed, less
-/// its name, its step count and its output settings (a run may be resumed
-/// to go further, or to write differently).
-pub fn scene_digest(scene: &Scene) -> String {
-    use sha2::Digest;
-    let mut s = scene.clone();
-    s.name.clear();
-    s.time.steps = 0;
-    s.output = Default::default();
-    s.limits = Default::default();
-    let bytes = serde_json::to_vec(&s).expect("a scene serialises");
-    sha2::Sha256::digest(&bytes)
-        .iter()
-        .map(|b| format!("{b:02x}"))
-        .collect()
-}
-
-/// Why `ck` cannot continue a run of `scene`, if it cannot: another
-/// format, another scene, or a state that does not fit the scene (array
-/// lengths, body indices, non-finite values, a step beyond the run).
-fn foreign(ck: &Checkpoint, scene: &Scene) -> Option<String> {
-    if ck.format != CHECKPOINT_FORMAT {
-        return Some(format!(
-            "it has format {}, this pfem reads format {CHECKPOINT_FORMAT}",
-            ck.format
-        ));
-    }
-    if ck.scene != scene_digest(scene) {
-        return Some("it was written for another scene (the scene's digest differs)".into());
-    }
-    let p = &ck.state.particles;
-    let n = p.id.len();
-    let lengths = [
-        p.pos.len(),
-        p.vel.len(),
-        p.body.len(),
-        p.spacing.len(),
-        p.mean_stress.len(),
-        p.plastic_strain.len(),
-    ];
-    if lengths.iter().any(|&l| l != n) {
-        return Some(format!(
-            "its particle arrays differ in length ({n} ids, {lengths:?})"
-        ));
-    }
-    if p.body.iter().any(|&b| b as usize >= scene.bodies.len()) {
-        return Some("a particle belongs to a body the scene does not have".into());
-    }
-    if ck.state.rigid.len() != scene.rigid_bodies.len() {
-        return Some(format!(
-            "it has {} rigid bodies, the scene {}",
-            ck.state.rigid.len(),
-            scene.rigid_bodies.len()
-        ));
-    }
-    let finite = p
-        .pos
-        .iter()
-        .chain(&p.vel)
-        .flatten()
-        .chain(&p.spacing)
-        .chain(&p.mean_stress)
-        .chain(&p.plastic_strain)
-        .chain([&ck.state.time, &ck.state.next_dt])
-        .all(|x| x.is_finite());
-    if !finite {
-        return Some("it holds a non-finite value".into());
-    }
-    if ck.state.mesh.iter().flatten().any(|&i| i as usize >= n) {
-        return Some("its mesh names a particle it does not have".into());
-    }
-    if ck.state.step > scene.time.steps {
-        return Some(format!(
-            "it is at step {}, beyond the scene's {} steps",
-            ck.state.step, scene.time.steps
-        ));
-    }
-    None
-}
-
-/// Where a run starts: a fresh state, or the checkpoint in `opts.out`.
+/// Where a run starts: a fresh state, or the checkpoint in `opts.out`
+/// (checked whole before any file of the run is touched).
 fn start(scene: &Scene, opts: &RunOptions) -> Result<Checkpoint, Error> {
-    let path = opts.out.join("checkpoint.json");
-    if !opts.resume {
-        std::fs::create_dir_all(&opts.out).map_err(|e| Error::Io {
-            path: opts.out.clone(),
-            source: e,
-        })?;
-        return Ok(Checkpoint {
-            format: CHECKPOINT_FORMAT,
-            scene: scene_digest(scene),
-            state: State::new(scene),
-            acc: Accumulated::default(),
-        });
+    if opts.resume {
+        return checkpoint::read(&opts.out.join("checkpoint.json"), scene);
     }
-    let text = std::fs::read_to_string(&path).map_err(|e| Error::Io {
-        path: path.clone(),
+    std::fs::create_dir_all(&opts.out).map_err(|e| Error::Io {
+        path: opts.out.clone(),
         source: e,
     })?;
-    // Checked whole before any file of the run is touched.
-    let refused = |why: String| {
-        Error::Scene(crate::config::SceneError::new(
-            &path,
-            "--resume",
-            format!("the checkpoint cannot continue this run: {why}"),
-            "resume with the scene that wrote it, or start afresh without --resume into a new directory",
-        ))
-    };
-    let ck: Checkpoint = serde_json::from_str(&text).map_err(|e| refused(e.to_string()))?;
-    match foreign(&ck, scene) {
-        Some(why) => Err(refused(why)),
-        None => Ok(ck),
-    }
+    Ok(Checkpoint {
+        format: CHECKPOINT_FORMAT,
+        scene: scene_digest(scene),
+        state: State::new(scene),
+        acc: Accumulated::default(),
+    })
 }
 
 /// The files a run writes, for [`remove_stale_outputs`].
@@ -175,7 +65,7 @@ const OUTPUT_FILES: [&str; 8] = [
 ];
 
 /// Removes what an earlier run left in `out` — its step files, series,
-/// records and checkpoint, and nothing else — so that a fresh run into an
+/// records and checkpoint and their temporary siblings, and nothing else — so that a fresh run into an
 /// old directory leaves no file of the old run behind for a reader or a
 /// later `--resume` to pick up. Says on stderr how many it removed.
 fn remove_stale_outputs(out: &Path) -> Result<(), Error> {
@@ -189,9 +79,7 @@ fn remove_stale_outputs(out: &Path) -> Result<(), Error> {
         let Some(name) = path.file_name().and_then(|n| n.to_str()) else {
             continue;
         };
-        let step_file = (name.starts_with("particles_") || name.starts_with("rigid_"))
-            && (name.ends_with(".vtu") || name.ends_with(".pvtu"));
-        if (step_file || OUTPUT_FILES.contains(&name)) && path.is_file() {
+        if is_output_name(name) && path.is_file() {
             std::fs::remove_file(&path).map_err(io(&path))?;
             removed += 1;
         }
@@ -200,6 +88,47 @@ fn remove_stale_outputs(out: &Path) -> Result<(), Error> {
         eprintln!(
             "removed {removed} file(s) of an earlier run from {} (step files, series, records, \
              checkpoint; other files are left)",
+            out.display()
+        );
+    }
+    Ok(())
+}
+
+/// Whether `name` is the name of a file a run writes: a step file
+/// (`particles_*` or `rigid_*`, `.vtu` or `.pvtu`), one of [`OUTPUT_FILES`],
+/// or a temporary sibling of either that a killed run left behind
+/// ([`crate::output::temporary_target`]).
+fn is_output_name(name: &str) -> bool {
+    let name = crate::output::temporary_target(name).unwrap_or(name);
+    let step_file = (name.starts_with("particles_") || name.starts_with("rigid_"))
+        && (name.ends_with(".vtu") || name.ends_with(".pvtu"));
+    step_file || OUTPUT_FILES.contains(&name)
+}
+
+/// Removes the temporary files a run killed while writing left in `out`
+/// ([`is_output_name`]; the files they were to replace are kept), so that
+/// a resumed run's directory holds only finished files. Says on stderr how
+/// many it removed.
+fn remove_stale_temporaries(out: &Path) -> Result<(), Error> {
+    let io = |path: &Path, source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let mut removed = 0;
+    for entry in std::fs::read_dir(out).map_err(|e| io(out, e))? {
+        let path = entry.map_err(|e| io(out, e))?.path();
+        let Some(name) = path.file_name().and_then(|n| n.to_str()) else {
+            continue;
+        };
+        if crate::output::temporary_target(name).is_some() && is_output_name(name) && path.is_file()
+        {
+            std::fs::remove_file(&path).map_err(|e| io(&path, e))?;
+            removed += 1;
+        }
+    }
+    if removed > 0 {
+        eprintln!(
+            "removed {removed} temporary file(s) a killed run left in {}",
             out.display()
         );
     }
@@ -225,8 +154,12 @@ pub fn run(
 ) -> Result<Option<Summary>, Error> {
     let wall = Instant::now();
     let Checkpoint { mut state, acc, .. } = start(scene, opts)?;
-    if !opts.resume && comm.is_root() {
-        remove_stale_outputs(&opts.out)?;
+    if comm.is_root() {
+        if opts.resume {
+            remove_stale_temporaries(&opts.out)?;
+        } else {
+            remove_stale_outputs(&opts.out)?;
+        }
     }
     // No rank writes before rank 0 has cleared the directory.
     comm.barrier();

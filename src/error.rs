@@ -10,6 +10,9 @@ pub enum Error {
     /// The scene file is invalid (exit code 2).
     #[error("{0}")]
     Scene(#[from] SceneError),
+    /// A checkpoint cannot continue the run it was given to (exit code 2).
+    #[error("{0}")]
+    Checkpoint(#[from] CheckpointError),
     /// The solver failed at a step.
     #[error("step {step} (t = {time}): {source}")]
     Solve {
@@ -62,8 +65,95 @@ impl Error {
     /// Process exit code: 2 for bad input, 1 for everything else.
     pub fn exit_code(&self) -> i32 {
         match self {
-            Error::Scene(_) => 2,
+            Error::Scene(_) | Error::Checkpoint(_) => 2,
             _ => 1,
         }
+    }
+}
+
+/// Why a checkpoint cannot continue a run of a scene.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Refusal {
+    /// The file is not a checkpoint (the parser's message).
+    #[error("{0}")]
+    Unreadable(String),
+    /// Written by a pfem with another checkpoint format.
+    #[error("it has format {found}, this pfem reads format {reads}")]
+    Format {
+        /// The checkpoint's format.
+        found: u32,
+        /// The format this pfem reads.
+        reads: u32,
+    },
+    /// Written for another scene.
+    #[error("it was written for another scene (the scene's digest differs)")]
+    OtherScene,
+    /// The particle arrays have different lengths.
+    #[error("its particle arrays differ in length ({ids} ids, {lengths:?})")]
+    Lengths {
+        /// Number of particle ids.
+        ids: usize,
+        /// Lengths of positions, velocities, bodies, spacings, mean
+        /// stresses and plastic strains.
+        lengths: [usize; 6],
+    },
+    /// A particle names a deformable body the scene does not have.
+    #[error("a particle belongs to a body the scene does not have")]
+    UnknownBody,
+    /// The number of rigid bodies differs from the scene's.
+    #[error("it has {found} rigid bodies, the scene {scene}")]
+    RigidBodies {
+        /// In the checkpoint.
+        found: usize,
+        /// In the scene.
+        scene: usize,
+    },
+    /// A position, velocity, spacing, stress, strain or time is not finite.
+    #[error("it holds a non-finite value")]
+    NonFinite,
+    /// The kept mesh names a particle index out of range.
+    #[error("its mesh names a particle it does not have")]
+    MeshIndex,
+    /// The checkpoint is further on than the scene's last step.
+    #[error("it is at step {step}, beyond the scene's {steps} steps")]
+    BeyondRun {
+        /// The checkpoint's step.
+        step: usize,
+        /// The scene's `time.steps`.
+        steps: usize,
+    },
+}
+
+/// A checkpoint refused for `--resume`: bad input, exit code 2, shown as a
+/// located error on the checkpoint file and the `--resume` flag.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CheckpointError {
+    /// The checkpoint file.
+    pub path: PathBuf,
+    /// Why it cannot continue the run.
+    pub refusal: Refusal,
+}
+
+impl CheckpointError {
+    /// The error as a user reads it: file, flag, reason and fix.
+    pub fn scene_error(&self) -> SceneError {
+        SceneError::new(
+            &self.path,
+            "--resume",
+            format!("the checkpoint cannot continue this run: {}", self.refusal),
+            "resume with the scene that wrote it, or start afresh without --resume into a new directory",
+        )
+    }
+}
+
+impl std::fmt::Display for CheckpointError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        self.scene_error().fmt(f)
+    }
+}
+
+impl std::error::Error for CheckpointError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        Some(&self.refusal)
     }
 }

@@ -129,7 +129,10 @@ fn main() -> ExitCode {
             // collective: it ends the whole job.
             let everywhere = matches!(
                 e,
-                pfem::Error::Scene(_) | pfem::Error::Solve { .. } | pfem::Error::Mesh { .. }
+                pfem::Error::Scene(_)
+                    | pfem::Error::Checkpoint(_)
+                    | pfem::Error::Solve { .. }
+                    | pfem::Error::Mesh { .. }
             );
             let rank = if comm.size() > 1 {
                 format!("rank {} of {}: ", comm.rank(), comm.size())
@@ -139,7 +142,7 @@ fn main() -> ExitCode {
             if comm.is_root() || !everywhere {
                 match &e {
                     // A scene error renders its own rustc-style header.
-                    pfem::Error::Scene(_) => eprintln!("{e}"),
+                    pfem::Error::Scene(_) | pfem::Error::Checkpoint(_) => eprintln!("{e}"),
                     _ => eprintln!("error: {rank}{e}"),
                 }
             }
