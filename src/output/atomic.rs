@@ -40,6 +40,27 @@ pub(crate) fn temp_sibling(path: &Path, suffix: &str) -> Result<NamedTempFile, O
         .map_err(|e| OutputError::io(path, e))
 }
 
+/// Length of the random part of a temporary sibling's name (tempfile's
+/// default: six alphanumeric characters).
+const RANDOM_CHARS: usize = 6;
+
+/// The target a temporary sibling of [`temp_sibling`] was named after, if
+/// `name` is one: `NAME.tmpXXXXXX` or `NAME.tmpXXXXXXSUFFIX` with
+/// `SUFFIX` the target's own extension (`x.png.tmpAb12Cd.png` → `x.png`).
+/// A run killed while writing leaves such a file behind; it is never
+/// renamed, so nothing reads it.
+pub fn temporary_target(name: &str) -> Option<&str> {
+    let at = name.rfind(".tmp")?;
+    let (target, rest) = (&name[..at], &name[at + 4..]);
+    if target.is_empty() || rest.len() < RANDOM_CHARS {
+        return None;
+    }
+    let (random, suffix) = rest.split_at(RANDOM_CHARS);
+    let extension = target.rfind('.').map_or("", |i| &target[i..]);
+    let random_ok = random.bytes().all(|b| b.is_ascii_alphanumeric());
+    (random_ok && (suffix.is_empty() || suffix == extension)).then_some(target)
+}
+
 /// Writes `path` atomically: `fill` writes the content into a buffered
 /// writer on a temporary sibling ([`temp_sibling`]), which is then flushed
 /// and renamed over `path` ([`NamedTempFile::persist`]).
@@ -169,6 +190,28 @@ mod tests {
         write_bytes_atomic(&atomic, b"x").unwrap();
         let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
         assert_eq!(mode(&atomic), mode(&plain));
+        std::fs::remove_dir_all(&d).unwrap();
+    }
+
+    /// The names `temp_sibling` gives map back to their targets; other
+    /// names (a user's `notes.tmp`, a target-less `.tmpAbCdEf`) do not.
+    #[test]
+    fn temporary_names_map_back_to_their_targets() {
+        let d = dir("targets");
+        for (target, suffix) in [("particles_00001.vtu", ""), ("x.png", ".png")] {
+            let t = temp_sibling(&d.join(target), suffix).unwrap();
+            let name = t.path().file_name().unwrap().to_string_lossy().into_owned();
+            assert_eq!(temporary_target(&name), Some(target), "{name}");
+        }
+        for other in [
+            "notes.tmp",
+            ".tmpAbCdEf",
+            "history.csv.tmpAb-dEf",
+            "x.png.tmpAbCdEf.svg",
+            "history.csv",
+        ] {
+            assert_eq!(temporary_target(other), None, "{other}");
+        }
         std::fs::remove_dir_all(&d).unwrap();
     }
 }

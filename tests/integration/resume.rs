@@ -1,7 +1,8 @@
 //! Checkpoint and `--resume`: a run killed with SIGKILL and resumed from its
 //! latest checkpoint writes exactly what an uninterrupted run writes
 //! (summary.json, history.csv, every VTK file and series.pvd byte for byte;
-//! the wall-clock seconds are in timings.csv and timings.json, not compared).
+//! the wall-clock seconds are in timings.csv and timings.json, not compared),
+//! and leaves none of the temporary files the killed run was writing.
 
 use crate::common::*;
 use std::path::{Path, PathBuf};
@@ -208,12 +209,30 @@ fn kill_resume_compare(name: &str, min_rows: impl Fn(usize) -> usize) {
         let ck_step = ck["state"]["step"].as_u64().unwrap() as usize;
         assert!(ck_step > 0 && ck_step.is_multiple_of(CHECKPOINT_EVERY) && ck_step <= rows);
 
+        // What a run killed in the middle of a write leaves: temporary
+        // siblings of its own files (removed by the resume), beside a
+        // user's file of a similar name (kept).
+        let stale = [
+            format!("particles_{:05}.vtu.tmpAb12Cd", ck_step + 1),
+            "force_displacement.png.tmpZz09yY.png".to_string(),
+        ];
+        for s in &stale {
+            std::fs::write(b.join(s), "partial").unwrap();
+        }
+        let users = b.join("notes.txt.tmpAb12Cd");
+        std::fs::write(&users, "mine").unwrap();
+
         let t = Instant::now();
         resume(&scene, &b);
         eprintln!(
             "{name}: resumed from step {ck_step} in {:.2} s",
             t.elapsed().as_secs_f64()
         );
+        for s in &stale {
+            assert!(!b.join(s).exists(), "{s} left after the resume");
+        }
+        assert_eq!(std::fs::read_to_string(&users).unwrap(), "mine");
+        std::fs::remove_file(&users).unwrap();
         let a = dir.join(format!("a_{steps}"));
         let t = Instant::now();
         run_to_end(&scene, &a, &[]);
