@@ -5,4 +5,4 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
 cargo build --release
-target/release/pfem run "${1:-configs/footing_tresca.toml}" --out "${2:-out/footing_tresca}"
+target/release/pfem run "${1:-configs/footing_tresca.toml}" --out "${2:-out/footing_tresca}" --overwrite

@@ -46,7 +46,7 @@ for case in "0.5 configs/column_collapse.toml 0.2 0.1 1.0" "2 configs/column_tal
     # The body's spacing is the scene's only `spacing =` line.
     sed "s/^spacing = .*/spacing = $h/" "$ROOT/$scene" > "$OUT/runs/$name.toml"
     t0=$(now)
-    timeout "$TIMEOUT" "$PFEM" run "$OUT/runs/$name.toml" --out "$OUT/runs/$name" > "$OUT/runs/$name.log" 2>&1
+    timeout "$TIMEOUT" "$PFEM" run "$OUT/runs/$name.toml" --out "$OUT/runs/$name" --overwrite > "$OUT/runs/$name.log" 2>&1
     rc=$?
     wall=$(since "$t0")
     python3 - "$OUT/runs/$name" "$rc" "$a" "$h" "$L0" "$wall" >> "$CSV" <<'PY'

@@ -40,7 +40,7 @@ for entry in "${scenes[@]}"; do
     for which in old new; do
       bin=$old; [ $which = new ] && bin=$new
       start=$(date +%s.%N)
-      "$bin" run "$cut" --quiet --out "$work/out_$which" > /dev/null
+      "$bin" run "$cut" --quiet --overwrite --out "$work/out_$which" > /dev/null
       end=$(date +%s.%N)
       echo "$name,$steps,$r,$which,$(echo "$end - $start" | bc)" >> "$times"
     done

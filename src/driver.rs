@@ -6,7 +6,10 @@
 mod charts;
 mod checkpoint;
 mod frame;
+mod outdir;
 mod recorder;
+
+pub use outdir::check_path;
 
 pub use checkpoint::{refusal, scene_digest, Checkpoint, CHECKPOINT_FORMAT};
 
@@ -32,13 +35,27 @@ pub struct RunOptions {
     pub progress: bool,
     /// Continue from the latest checkpoint in `out`.
     pub resume: bool,
+    /// A fresh run may replace another run's files in `out` and write
+    /// beside files that are not pfem's (otherwise both are refused).
+    pub overwrite: bool,
 }
 
 /// Where a run starts: a fresh state, or the checkpoint in `opts.out`
 /// (checked whole before any file of the run is touched).
 fn start(scene: &Scene, opts: &RunOptions) -> Result<Checkpoint, Error> {
     if opts.resume {
-        return checkpoint::read(&opts.out.join("checkpoint.json"), scene);
+        let ck = checkpoint::read(&opts.out.join("checkpoint.json"), scene)?;
+        let done = outdir::recorded_steps(&opts.out)?;
+        if done > scene.time.steps {
+            return Err(Error::Checkpoint(crate::error::CheckpointError {
+                path: opts.out.join("checkpoint.json"),
+                refusal: crate::error::Refusal::CutShort {
+                    done,
+                    steps: scene.time.steps,
+                },
+            }));
+        }
+        return Ok(ck);
     }
     std::fs::create_dir_all(&opts.out).map_err(|e| Error::Io {
         path: opts.out.clone(),
@@ -51,6 +68,10 @@ fn start(scene: &Scene, opts: &RunOptions) -> Result<Checkpoint, Error> {
         acc: Accumulated::default(),
     })
 }
+
+/// The lock file of an output directory ([`outdir::lock`]): pfem's own,
+/// never removed, neither a result nor a user's file.
+const LOCK_FILE: &str = ".pfem.lock";
 
 /// The files a run writes, for [`remove_stale_outputs`].
 const OUTPUT_FILES: [&str; 8] = [
@@ -153,14 +174,29 @@ pub fn run(
     comm: &dyn Comm,
 ) -> Result<Option<Summary>, Error> {
     let wall = Instant::now();
-    let Checkpoint { mut state, acc, .. } = start(scene, opts)?;
     if comm.is_root() {
+        check_path(&opts.out, opts.resume)?;
+    }
+    let Checkpoint { mut state, acc, .. } = start(scene, opts)?;
+    // Held to the end of the run; every refusal comes before a file changes.
+    let _lock = if comm.is_root() {
+        // Checked before the lock file is made (a refused run leaves a
+        // user's directory as it was) and again once it is held (a run that
+        // ended in between may have left its files).
+        if !opts.resume {
+            outdir::check_fresh(&opts.out, opts.overwrite)?;
+        }
+        let lock = outdir::lock(&opts.out, opts.resume)?;
         if opts.resume {
             remove_stale_temporaries(&opts.out)?;
         } else {
+            outdir::check_fresh(&opts.out, opts.overwrite)?;
             remove_stale_outputs(&opts.out)?;
         }
-    }
+        Some(lock)
+    } else {
+        None
+    };
     // No rank writes before rank 0 has cleared the directory.
     comm.barrier();
     let ctx = Context::new(scene, opts.parts, comm);

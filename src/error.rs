@@ -13,6 +13,10 @@ pub enum Error {
     /// A checkpoint cannot continue the run it was given to (exit code 2).
     #[error("{0}")]
     Checkpoint(#[from] CheckpointError),
+    /// A command-line argument is refused (an output directory that is a
+    /// file, in use, or holds another run): exit code 2, found on one rank.
+    #[error("{0}")]
+    Usage(SceneError),
     /// The solver failed at a step.
     #[error("step {step} (t = {time}): {source}")]
     Solve {
@@ -65,7 +69,7 @@ impl Error {
     /// Process exit code: 2 for bad input, 1 for everything else.
     pub fn exit_code(&self) -> i32 {
         match self {
-            Error::Scene(_) | Error::Checkpoint(_) => 2,
+            Error::Scene(_) | Error::Checkpoint(_) | Error::Usage(_) => 2,
             _ => 1,
         }
     }
@@ -114,6 +118,15 @@ pub enum Refusal {
     /// The kept mesh names a particle index out of range.
     #[error("its mesh names a particle it does not have")]
     MeshIndex,
+    /// The run has recorded more steps than the scene now asks for:
+    /// resuming would cut its history while its VTK series goes further.
+    #[error("the run has already recorded {done} steps (history.csv), more than the scene's {steps}; resuming would cut its records short")]
+    CutShort {
+        /// Rows of the run's history.csv.
+        done: usize,
+        /// The scene's `time.steps`.
+        steps: usize,
+    },
     /// The checkpoint is further on than the scene's last step.
     #[error("it is at step {step}, beyond the scene's {steps} steps")]
     BeyondRun {
@@ -141,7 +154,15 @@ impl CheckpointError {
             &self.path,
             "--resume",
             format!("the checkpoint cannot continue this run: {}", self.refusal),
-            "resume with the scene that wrote it, or start afresh without --resume into a new directory",
+            match self.refusal {
+                Refusal::CutShort { done, .. } => format!(
+                    "set time.steps to {done} or more to continue the run, or start afresh \
+                     without --resume into a new directory"
+                ),
+                _ => "resume with the scene that wrote it, or start afresh without --resume \
+                      into a new directory"
+                    .to_string(),
+            },
         )
     }
 }

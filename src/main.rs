@@ -26,25 +26,7 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Run a scene: VTK series, history.csv and summary.json in the output directory.
-    Run {
-        /// Scene file (TOML).
-        scene: PathBuf,
-        /// Output directory (default: out/<scene name>).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Number of parts of the kd decomposition, shared out among the MPI
-        /// ranks (default: one per rank).
-        #[arg(long)]
-        parts: Option<usize>,
-        /// Never draw the progress bar.
-        #[arg(long)]
-        quiet: bool,
-        /// Continue the run in DIR from its latest checkpoint (DIR is also the output directory).
-        #[arg(long, value_name = "DIR", conflicts_with = "out")]
-        resume: Option<PathBuf>,
-        #[command(flatten)]
-        limits: LimitFlags,
-    },
+    Run(RunArgs),
     /// Validate a scene and print what would be modelled; writes nothing.
     Check {
         /// Scene file (TOML).
@@ -52,6 +34,33 @@ enum Command {
         #[command(flatten)]
         limits: LimitFlags,
     },
+}
+
+/// The arguments of `pfem run`.
+#[derive(clap::Args)]
+struct RunArgs {
+    /// Scene file (TOML).
+    scene: PathBuf,
+    /// Output directory (default: out/<scene name>).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Number of parts of the kd decomposition, shared out among the MPI
+    /// ranks (default: one per rank).
+    #[arg(long)]
+    parts: Option<usize>,
+    /// Never draw the progress bar.
+    #[arg(long)]
+    quiet: bool,
+    /// Continue the run in DIR from its latest checkpoint (DIR is also the output directory).
+    #[arg(long, value_name = "DIR", conflicts_with = "out")]
+    resume: Option<PathBuf>,
+    /// Let a fresh run replace another run's files in its output
+    /// directory (and write beside files that are not pfem's, which are
+    /// kept); without it such a directory is refused.
+    #[arg(long, conflicts_with = "resume")]
+    overwrite: bool,
+    #[command(flatten)]
+    limits: LimitFlags,
 }
 
 /// What the run may use of the machine, replacing the scene's `[limits]`.
@@ -109,14 +118,7 @@ fn main() -> ExitCode {
     let comm = ranks();
     let comm = comm.as_ref();
     let result = match cli.command {
-        Command::Run {
-            scene,
-            out,
-            parts,
-            quiet,
-            resume,
-            limits,
-        } => run(scene, out, parts, quiet, resume, &limits, comm),
+        Command::Run(args) => run(args, comm),
         Command::Check { scene, limits } => check(scene, &limits, comm),
     };
     match result {
@@ -142,7 +144,9 @@ fn main() -> ExitCode {
             if comm.is_root() || !everywhere {
                 match &e {
                     // A scene error renders its own rustc-style header.
-                    pfem::Error::Scene(_) | pfem::Error::Checkpoint(_) => eprintln!("{e}"),
+                    pfem::Error::Scene(_) | pfem::Error::Checkpoint(_) | pfem::Error::Usage(_) => {
+                        eprintln!("{e}")
+                    }
                     _ => eprintln!("error: {rank}{e}"),
                 }
             }
@@ -159,16 +163,20 @@ fn main() -> ExitCode {
 /// to this one), so more only costs memory.
 const MAX_PARTS: usize = 1_000_000;
 
-fn run(
-    path: PathBuf,
-    out: Option<PathBuf>,
-    parts: Option<usize>,
-    quiet: bool,
-    resume: Option<PathBuf>,
-    flags: &LimitFlags,
-    comm: &dyn Comm,
-) -> Result<(), pfem::Error> {
+fn run(args: RunArgs, comm: &dyn Comm) -> Result<(), pfem::Error> {
+    let RunArgs {
+        scene: path,
+        out,
+        parts,
+        quiet,
+        resume,
+        overwrite,
+        limits: flags,
+    } = args;
     let flags = flags.limits(&path)?;
+    if let Some(dir) = resume.as_deref().or(out.as_deref()) {
+        driver::check_path(dir, resume.is_some())?;
+    }
     let scene = Scene::load_within(&path, &flags, resume.as_deref().or(out.as_deref()))?;
     let parts = parts.unwrap_or(comm.size());
     if parts > MAX_PARTS {
@@ -199,6 +207,7 @@ fn run(
         parts,
         progress: !quiet,
         resume: resuming,
+        overwrite,
     };
     let Some(summary) = driver::run(&scene, &path, &opts, comm)? else {
         return Ok(());

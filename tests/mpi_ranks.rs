@@ -223,6 +223,8 @@ fn a_failing_rank_ends_the_job_naming_it() {
             "--out",
             out.to_str().unwrap(),
             "--quiet",
+            // The directory in the way is not pfem's: write beside it.
+            "--overwrite",
         ],
     );
     let took = t.elapsed();

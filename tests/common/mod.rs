@@ -30,6 +30,7 @@ pub fn run_in_process(scene: &Scene, out: &Path, parts: usize) -> Summary {
         parts,
         progress: false,
         resume: false,
+        overwrite: true,
     };
     run(
         scene,

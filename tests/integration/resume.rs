@@ -308,9 +308,9 @@ fn assert_resume_fails(d: &Path) {
 #[test]
 fn resume_without_checkpoint_fails_naming_checkpoint_json() {
     let dir = empty_dir("no_checkpoint");
-    for d in [dir.clone(), dir.join("does_not_exist")] {
-        assert_resume_fails(&d);
-    }
+    // A directory that does not exist is refused before that, naming
+    // --resume (tests/integration/output_dir.rs).
+    assert_resume_fails(&dir);
 }
 
 #[test]
@@ -360,7 +360,8 @@ fn assert_refused_untouched(scene: &Path, dir: &Path, why: &str) {
 fn a_checkpoint_of_another_scene_or_a_corrupted_one_is_refused_untouched() {
     let dir = empty_dir("foreign_checkpoint");
     let scene = scene_with_steps(CHECKPOINT_EVERY + 1, &dir);
-    run_to_end(&scene, &dir, &[]);
+    // The scene's copy is in the directory: written beside, and kept.
+    run_to_end(&scene, &dir, &["--overwrite"]);
     let ck_path = dir.join("checkpoint.json");
     let good = std::fs::read_to_string(&ck_path).unwrap();
 

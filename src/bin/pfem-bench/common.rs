@@ -29,6 +29,7 @@ pub fn run_scene(out: &Path, scene: &Scene, path: &Path) -> (Result<Summary, pfe
         parts: 1,
         progress: false,
         resume: false,
+        overwrite: true,
     };
     let t = std::time::Instant::now();
     let result = run(scene, path, &opts, &pfem::parallel::Serial)

@@ -242,6 +242,7 @@ fn run_case(args: &Args, pfem_bin: &Path, file: &Path, out: &Path) -> Result<End
         .arg("--out")
         .arg(out)
         .arg("--quiet")
+        .arg("--overwrite")
         .arg("--memory-gib")
         .arg(args.memory_gib.to_string())
         .arg("--disk-gib")

@@ -125,6 +125,7 @@ fn mpirun(pfem: &Path, ranks: usize, scene: &Path, out: &Path) -> Result<(), pfe
         .arg("--out")
         .arg(out)
         .arg("--quiet")
+        .arg("--overwrite")
         .env("RAYON_NUM_THREADS", "1")
         .env("OMPI_MCA_mpi_yield_when_idle", "1")
         .env("OMPI_ALLOW_RUN_AS_ROOT", "1")
