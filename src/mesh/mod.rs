@@ -62,7 +62,10 @@ pub struct Element {
     pub vertices: [f64; 6],
     /// Node velocities at the start of the step, in node order.
     pub vel: [[f64; 2]; 6],
-    /// Body index (material lookup).
+    /// Body index (material lookup): the highest of its vertices'. A
+    /// particle on an edge two bodies share belongs to the lower-index body
+    /// (docs/design.md §5), so an element beside the edge takes the body on
+    /// whose side it lies.
     pub body: u32,
 }
 
@@ -111,7 +114,7 @@ pub fn element(t: &[u64; 3], kind: ElementKind, particles: &dyn ParticleLookup) 
         nodes,
         vertices: [p[0][0], p[0][1], p[1][0], p[1][1], p[2][0], p[2][1]],
         vel,
-        body: particles.body(t[0]),
+        body: t.iter().map(|&i| particles.body(i)).max().unwrap_or(0),
     }
 }
 

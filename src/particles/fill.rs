@@ -2,8 +2,9 @@
 //!
 //! Per body, in this order (which is also the id order):
 //! 1. **boundary**: for every edge of the counter-clockwise polygon, its start
-//!    vertex, then the points subdividing it. Rigid-body vertices lying on the
-//!    edge (within `1e-9·size`) are feature points: they are inserted exactly
+//!    vertex, then the points subdividing it. Rigid-body vertices (and the
+//!    vertices of bodies filled before) lying on the edge (within
+//!    `1e-9·size`) are feature points: they are inserted exactly
 //!    and the edge is subdivided between them. A segment of length `L` gets
 //!    `n = ceil(∫ds/h)` sub-segments, the points placed where the cumulative
 //!    integral `∫ds/h` reaches `k/n` of its total;
@@ -19,6 +20,14 @@
 //! `mesh.seed` and the body's index, no two points closer than
 //! [`POISSON_RADIUS`]·h), kept where it lies inside at depth `≥ 0.5·h`, in
 //! the sampler's order. The boundary is filled as for the lattice.
+//!
+//! Bodies may share an edge (layers). A point of a shared edge is one
+//! particle, of the body filled first (the lower index): a later body takes
+//! the earlier bodies' vertices as feature points of its edges, like the
+//! rigid vertices, and leaves out every boundary point that lies on an
+//! earlier body's outline (within `1e-9·size`). Two copies of an interface
+//! point a jitter apart would make the triangulation there depend on how
+//! the cloud is split into parts.
 //!
 //! Then every particle except polygon vertices and feature points is moved by
 //! `mesh.jitter·h(x)` in a direction hashed from its id (splitmix64): interior
@@ -56,17 +65,25 @@ struct Seed {
 /// `0..N` in body order. Bodies that fail [`is_fillable`] get no particles;
 /// call it on validated scenes ([`Scene::validate`]).
 pub fn fill_bodies(scene: &Scene) -> Particles {
-    let features: Vec<Point> = scene
+    let mut features: Vec<Point> = scene
         .rigid_bodies
         .iter()
         .flat_map(|r| r.shape.vertices())
         .collect();
     let mut out = Particles::new();
+    // Outlines of the bodies filled so far: a later body leaves out its
+    // boundary points on them, which the earlier body already has.
+    let mut filled: Vec<Vec<Point>> = Vec::new();
     for (b, body) in scene.bodies.iter().enumerate() {
         if !is_fillable(body) {
             continue;
         }
+        let tol = FEATURE_TOL * body.shape.size();
         let mut seeds = boundary_seeds(body, &features);
+        seeds.retain(|s| !filled.iter().any(|o| on_outline(o, s.pos, tol)));
+        let outline = body.shape.vertices();
+        features.extend(&outline);
+        filled.push(outline);
         let mut interior = |p| {
             seeds.push(Seed {
                 pos: p,
@@ -109,6 +126,14 @@ pub fn is_fillable(body: &Body) -> bool {
 /// without one is empty: its spacing is too coarse for its shape).
 pub fn has_interior_particles(body: &Body) -> bool {
     is_fillable(body) && for_each_interior(body, |_| ControlFlow::Break(())).is_break()
+}
+
+/// Whether `p` lies within `tol` of the closed polygon `outline`'s edges.
+fn on_outline(outline: &[Point], p: Point, tol: f64) -> bool {
+    (0..outline.len()).any(|k| {
+        let (a, b) = (outline[k], outline[(k + 1) % outline.len()]);
+        crate::geometry::segment_closest(a, b, p).2 <= tol
+    })
 }
 
 /// Boundary seeds of `body`: vertices, feature points and edge subdivisions.

@@ -16,6 +16,7 @@ mod cli;
 mod config_scenes;
 mod contact_forces;
 mod fuzz;
+mod layers;
 mod output_dir;
 mod output_files;
 mod output_vtk;
