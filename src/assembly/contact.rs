@@ -6,7 +6,7 @@
 
 use super::{ColKey, ColTerm, PartAssembly, RowKey, Source};
 use crate::config::Interface;
-use crate::rigid::{body_loads, BodyStep, Contact, Motion, Rigid};
+use crate::rigid::{body_loads, effective_interface, BodyStep, Contact, Motion, Rigid};
 use pfem_kernels::{contact_force, contact_rows, ContactCone, ContactRows, D2};
 
 /// The contact law of an interface at one contact; `touching`: whether the
@@ -21,7 +21,7 @@ use pfem_kernels::{contact_force, contact_rows, ContactCone, ContactRows, D2};
 /// spacing is 0.25, however fine the cloud was made. Coulomb friction
 /// needs no switch: its cone already gives slip room `g/Δt` to a gap.
 fn contact_cone(interface: Interface, c: &Contact, touching: bool) -> ContactCone {
-    match interface {
+    match effective_interface(interface) {
         Interface::Smooth => ContactCone::Frictionless,
         Interface::Rough | Interface::Adhesion(_) if !touching => ContactCone::Frictionless,
         Interface::Rough => ContactCone::Rough,

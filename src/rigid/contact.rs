@@ -188,14 +188,14 @@ fn drop_implied(contacts: &mut Vec<Contact>, bodies: &[Rigid]) {
             let (ba, bc) = (&bodies[a.body as usize], &bodies[c.body as usize]);
             a.node == c.node
                 && a.body != c.body
-                && matches!(ba.interface, Interface::Rough)
+                && matches!(effective_interface(ba.interface), Interface::Rough)
                 && a.touches()
                 && !ba.is_free()
                 && !bc.is_free()
                 && ba.velocity == bc.velocity
                 && a.normal[0] * c.normal[0] + a.normal[1] * c.normal[1] >= -1e-12
                 // of two rough contacts keep the one with the lower body index
-                && !(matches!(bc.interface, Interface::Rough) && c.body < a.body)
+                && !(matches!(effective_interface(bc.interface), Interface::Rough) && c.body < a.body)
         })
     };
     let keep: Vec<bool> = contacts.iter().map(|c| !implied(c, contacts)).collect();
@@ -227,6 +227,23 @@ fn corner_normal(shape: &Shape, corner: [f64; 2], d: [f64; 2]) -> [f64; 2] {
         n1
     } else {
         n2
+    }
+}
+
+/// Friction coefficient from which a Coulomb interface acts as rough. The
+/// cone `|t| ≤ μ·n` grows as ill-conditioned as μ is large: on the smooth-
+/// footing scene with a Coulomb interface N_c is rough's to 2·10⁻⁸ for
+/// μ = 10 … 10⁵, drifts by 3·10⁻⁶ at 10⁷ and 3·10⁻³ at 10⁹, and collapses
+/// to 10⁻⁷ at 10¹²; from 10⁴ on a Coulomb interface is rough to solver
+/// accuracy (tests/integration/contact_forces.rs).
+pub const ROUGH_FRICTION: f64 = 1e4;
+
+/// The interface whose law a contact gets: a Coulomb friction of at least
+/// [`ROUGH_FRICTION`] is rough; others are as given.
+pub fn effective_interface(interface: Interface) -> Interface {
+    match interface {
+        Interface::Friction(mu) if mu >= ROUGH_FRICTION => Interface::Rough,
+        other => other,
     }
 }
 

@@ -53,3 +53,35 @@ fn smooth_wall_force_is_normal_and_no_force_pair_builds_up() {
     assert_eq!(rows, scene.time.steps);
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// A Coulomb interface of huge friction is rough: the footing's N_c with
+/// μ = 10⁷ and 10¹⁵ is the rough footing's (it was 4·10⁻¹² at 10¹⁵), and
+/// below the switch (μ = 10³) the Coulomb cone itself gives rough's value to
+/// 10⁻⁶.
+#[test]
+fn a_huge_friction_coefficient_acts_as_rough() {
+    use pfem::config::Interface;
+    let n_c = |interface: Interface, name: &str| {
+        let mut scene = Scene::load(Path::new("tests/scenes/footing_small.toml")).unwrap();
+        scene.time.steps = 1;
+        scene.output.vtk = false;
+        scene.output.checkpoint_every = 0;
+        scene.rigid_bodies[0].interface = interface;
+        let s = run_in_process(&scene, &fresh_dir("contact_forces", name), 1);
+        s.bearing_capacity_factor.expect("a bearing factor")
+    };
+    let rough = n_c(Interface::Rough, "rough");
+    assert!(rough > 4.0 && rough < 6.0, "rough N_c {rough}");
+    for mu in [1e7, 1e15] {
+        assert_eq!(
+            n_c(Interface::Friction(mu), &format!("mu{mu:e}")),
+            rough,
+            "μ = {mu:e}"
+        );
+    }
+    let coulomb = n_c(Interface::Friction(1e3), "mu1e3");
+    assert!(
+        (coulomb / rough - 1.0).abs() < 1e-6,
+        "μ = 1e3: {coulomb} against rough {rough}"
+    );
+}
