@@ -289,9 +289,12 @@ pub fn read_adapt_csv(path: &Path) -> Result<Vec<(usize, usize, usize, f64)>, Er
         .collect()
 }
 
-/// The summary as JSON with its keys sorted (the form summary.json has).
+/// The summary as JSON with its keys sorted and no `-0.0` (the form
+/// summary.json has).
 pub fn summary_value(summary: &Summary) -> serde_json::Value {
-    serde_json::to_value(summary).expect("a summary serialises")
+    let mut v = serde_json::to_value(summary).expect("a summary serialises");
+    crate::output::positive_zeros(&mut v);
+    v
 }
 
 /// One rank's seconds per phase over a run.

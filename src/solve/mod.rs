@@ -60,6 +60,10 @@ pub enum SolveError {
     /// quasi-static step no static equilibrium exists.
     #[error("the scene has no static equilibrium — it collapses (Clarabel: {0:?}); run it in dynamic mode")]
     NoEquilibrium(SolverStatus),
+    /// Dual infeasible in a dynamic step, where inertia bounds every
+    /// motion: the program is numerically ill-posed, not the mechanics.
+    #[error("the dynamic step's program came out unbounded (Clarabel: {0:?}), which inertia rules out: it is numerically ill-posed; try a smaller time.dt or solver.refinement = true")]
+    Unbounded(SolverStatus),
     /// Iteration or time limit reached.
     #[error("the interior-point solver stopped at its limit after {iterations} iterations (Clarabel: {status:?}); raise solver.max_iter or loosen solver.tolerance")]
     Limit {
@@ -102,6 +106,8 @@ pub struct ProgramSolver {
     scaling: Scaling,
     /// Seconds of the set-up not yet charged to a solve.
     setup: f64,
+    /// The scene's mode, which says what an unbounded program means.
+    mode: Mode,
 }
 
 impl ProgramSolver {
@@ -144,6 +150,7 @@ impl ProgramSolver {
             solver,
             scaling,
             setup: t0.elapsed().as_secs_f64(),
+            mode,
         })
     }
 
@@ -172,7 +179,10 @@ impl ProgramSolver {
                 return Err(SolveError::NoMechanism(st))
             }
             st @ (SolverStatus::DualInfeasible | SolverStatus::AlmostDualInfeasible) => {
-                return Err(SolveError::NoEquilibrium(st))
+                return Err(match self.mode {
+                    Mode::QuasiStatic => SolveError::NoEquilibrium(st),
+                    Mode::Dynamic => SolveError::Unbounded(st),
+                })
             }
             st @ (SolverStatus::MaxIterations | SolverStatus::MaxTime) => {
                 return Err(SolveError::Limit {
@@ -213,4 +223,54 @@ pub fn solve(
     units: &Units,
 ) -> Result<Solution, SolveError> {
     ProgramSolver::new(prog, settings, mode, units)?.solve()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::assembly::{ColKey, RowKey};
+    use crate::mesh::NodeKey;
+    use crate::program::GroupRows;
+    use clarabel::algebra::CscMatrix;
+
+    /// min −v subject to v ≥ 0: unbounded below (dual infeasible).
+    fn unbounded() -> ConicProgram {
+        ConicProgram {
+            p: CscMatrix::zeros((1, 1)),
+            q: vec![-1.0],
+            a: CscMatrix::new_from_triplets(1, 1, vec![0], vec![0], vec![-1.0]),
+            b: vec![0.0],
+            cones: vec![ConeKind::Nonnegative(1)],
+            cols: vec![ColKey::Vel(NodeKey(1, 1), 0)],
+            groups: vec![GroupRows {
+                key: RowKey::Flux(NodeKey(1, 1)),
+                cone: ConeKind::Nonnegative(1),
+                row: 0,
+            }],
+        }
+    }
+
+    /// An unbounded quasi-static program is a collapse, to be run in
+    /// dynamic mode; in a dynamic scene the same status gets advice that
+    /// fits it.
+    #[test]
+    fn an_unbounded_program_is_explained_by_the_scenes_mode() {
+        let units = Units {
+            length: 1.0,
+            velocity: 1.0,
+        };
+        let settings = SolverSettings::default();
+        let solve = |mode| {
+            ProgramSolver::new(&unbounded(), &settings, mode, &units)
+                .unwrap()
+                .solve()
+                .unwrap_err()
+        };
+        let quasi = solve(Mode::QuasiStatic);
+        assert!(matches!(quasi, SolveError::NoEquilibrium(_)), "{quasi:?}");
+        assert!(quasi.to_string().contains("run it in dynamic mode"));
+        let dynamic = solve(Mode::Dynamic);
+        assert!(matches!(dynamic, SolveError::Unbounded(_)), "{dynamic:?}");
+        assert!(!dynamic.to_string().contains("dynamic mode"), "{dynamic}");
+    }
 }
