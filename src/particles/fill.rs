@@ -1,8 +1,9 @@
 //! Deterministic initial fill of deformable bodies.
 //!
 //! Per body, in this order (which is also the id order):
-//! 1. **boundary**: for every edge of the counter-clockwise polygon, its start
-//!    vertex, then the points subdividing it. Rigid-body vertices (and the
+//! 1. **boundary**: for every edge between two corners of the
+//!    counter-clockwise polygon ([`corners`]: a vertex on a straight edge is
+//!    none), its start corner, then the points subdividing it. Rigid-body vertices (and the
 //!    vertices of bodies filled before) lying on the edge (within
 //!    `1e-9·size`) are feature points: they are inserted exactly
 //!    and the edge is subdivided between them. A segment of length `L` gets
@@ -82,7 +83,7 @@ pub fn fill_bodies(scene: &Scene) -> Particles {
         let mut seeds = boundary_seeds(body, &features);
         seeds.retain(|s| !filled.iter().any(|o| on_outline(o, s.pos, tol)));
         let outline = body.shape.vertices();
-        features.extend(&outline);
+        features.extend(corners(&outline, tol));
         filled.push(outline);
         let mut interior = |p| {
             seeds.push(Seed {
@@ -128,6 +129,26 @@ pub fn has_interior_particles(body: &Body) -> bool {
     is_fillable(body) && for_each_interior(body, |_| ControlFlow::Break(())).is_break()
 }
 
+/// The corners of the closed polygon `v`: its vertices less those that lie
+/// within `tol` of the straight segment between their neighbours. A
+/// vertex in the middle of a straight edge is no corner of the body, so it
+/// gets no particle of its own: the spacing alone places the edge's
+/// particles however many points the outline was drawn with.
+pub fn corners(v: &[Point], tol: f64) -> Vec<Point> {
+    let n = v.len();
+    if n <= 3 {
+        return v.to_vec();
+    }
+    (0..n)
+        .filter(|&k| {
+            let (a, p, b) = (v[(k + n - 1) % n], v[k], v[(k + 1) % n]);
+            let (t, _, d) = crate::geometry::segment_closest(a, b, p);
+            !(d <= tol && t > 0.0 && t < 1.0)
+        })
+        .map(|k| v[k])
+        .collect()
+}
+
 /// Whether `p` lies within `tol` of the closed polygon `outline`'s edges.
 fn on_outline(outline: &[Point], p: Point, tol: f64) -> bool {
     (0..outline.len()).any(|k| {
@@ -138,8 +159,8 @@ fn on_outline(outline: &[Point], p: Point, tol: f64) -> bool {
 
 /// Boundary seeds of `body`: vertices, feature points and edge subdivisions.
 fn boundary_seeds(body: &Body, features: &[Point]) -> Vec<Seed> {
-    let v = body.shape.vertices();
     let size = body.shape.size();
+    let v = corners(&body.shape.vertices(), FEATURE_TOL * size);
     let hmin = min_spacing(body);
     let mut seeds = Vec::new();
     for k in 0..v.len() {

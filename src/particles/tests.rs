@@ -219,3 +219,30 @@ fn poisson_fill_is_seeded_inside_and_keeps_its_distance() {
         assert!(depth >= 0.5 * h * (1.0 - 1e-5), "{x:?} at depth {depth}");
     }
 }
+
+/// Points drawn along a straight edge are no corners: a rectangle whose
+/// top edge is given as 4,000 points fills exactly as the rectangle does
+/// (it gave 4,095 particles, one per point).
+#[test]
+fn collinear_outline_points_do_not_become_particles() {
+    let plain = fill_bodies(&scene(FOOTING));
+    // The rectangle's corners in its own order, the top edge drawn.
+    let mut top: Vec<String> = vec!["[-3.0, -3.0]".into(), "[3.0, -3.0]".into()];
+    top.extend((0..4000).map(|i| format!("[{:?}, 0.0]", 3.0 - 6.0 * i as f64 / 4000.0)));
+    top.push("[-3.0, 0.0]".into());
+    let text = FOOTING.replace(
+        "shape = { rectangle = { min = [-3.0, -3.0], max = [3.0, 0.0] } }",
+        &format!(
+            "shape = {{ polygon = {{ points = [{}] }} }}",
+            top.join(", ")
+        ),
+    );
+    let drawn = fill_bodies(&scene(&text));
+    assert_eq!(drawn.len(), plain.len());
+    let key = |p: &Particles| {
+        let mut v: Vec<[u64; 2]> = p.pos.iter().map(|x| x.map(f64::to_bits)).collect();
+        v.sort_unstable();
+        v
+    };
+    assert_eq!(key(&drawn), key(&plain));
+}
