@@ -200,3 +200,30 @@ fn segment_intersection_cases() {
         [1.0, 1.0]
     ));
 }
+
+/// The grid finds exactly the boxes that hold a point: against a scan, for
+/// small boxes, a huge one listed everywhere, and points outside them all.
+#[test]
+fn box_grid_finds_exactly_the_boxes_holding_a_point() {
+    let mut boxes: Vec<([f64; 2], [f64; 2])> = (0..300)
+        .map(|i| {
+            let (x, y) = ((i % 20) as f64 * 0.3, (i / 20) as f64 * 0.2);
+            ([x, y], [x + 0.05 + 0.01 * (i % 7) as f64, y + 0.4])
+        })
+        .collect();
+    boxes.push(([-1.0, -1.0], [7.0, 0.1]));
+    let grid = BoxGrid::new(boxes.clone());
+    for k in 0..4000u64 {
+        let h = |s: u64| (crate::particles::splitmix64(k * 2 + s) >> 11) as f64 / (1u64 << 53) as f64;
+        let p = [-1.5 + 9.0 * h(0), -1.5 + 5.0 * h(1)];
+        let mut found: Vec<usize> = grid.near(p).collect();
+        found.sort_unstable();
+        let scan: Vec<usize> = (0..boxes.len())
+            .filter(|&i| {
+                let (a, b) = boxes[i];
+                p[0] >= a[0] && p[0] <= b[0] && p[1] >= a[1] && p[1] <= b[1]
+            })
+            .collect();
+        assert_eq!(found, scan, "{p:?}");
+    }
+}

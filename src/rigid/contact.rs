@@ -12,6 +12,7 @@
 
 use super::Rigid;
 use crate::config::{Interface, Shape};
+use crate::geometry::BoxGrid;
 use crate::mesh::NodeKey;
 
 /// A soil boundary node as contact detection sees it.
@@ -130,6 +131,7 @@ pub fn detect(nodes: &[BoundaryNode], bodies: &[Rigid], dt: f64) -> Vec<Contact>
 fn detect_among(nodes: &[BoundaryNode], bodies: &[Rigid], dt: f64, tree: bool) -> Vec<Contact> {
     let mut out = Vec::new();
     let candidates = Candidates::new(nodes, dt, tree);
+    let boxes = BoxGrid::new(bodies.iter().map(|b| b.shape.bbox()).collect());
     for (bi, b) in bodies.iter().enumerate() {
         let reach = 2.0 * dt * b.velocity[0].hypot(b.velocity[1]);
         let (lo, hi) = b.shape.bbox();
@@ -154,7 +156,8 @@ fn detect_among(nodes: &[BoundaryNode], bodies: &[Rigid], dt: f64, tree: bool) -
             };
             // A face buried in another rigid body (a wall's foot set into the
             // floor) is not exposed to the soil.
-            let buried = bodies.iter().enumerate().any(|(k, o)| {
+            let buried = boxes.near(pr.closest).any(|k| {
+                let o = &bodies[k];
                 k != bi && o.shape.project(pr.closest).distance < -1e-9 * o.shape.size()
             });
             if buried {
@@ -198,7 +201,11 @@ fn drop_implied(contacts: &mut Vec<Contact>, bodies: &[Rigid]) {
                 && !(matches!(effective_interface(bc.interface), Interface::Rough) && c.body < a.body)
         })
     };
-    let keep: Vec<bool> = contacts.iter().map(|c| !implied(c, contacts)).collect();
+    // Contacts are sorted by node: those of one node are one run.
+    let mut keep = Vec::with_capacity(contacts.len());
+    for run in contacts.chunk_by(|a, b| a.node == b.node) {
+        keep.extend(run.iter().map(|c| !implied(c, run)));
+    }
     let mut k = keep.iter();
     contacts.retain(|_| *k.next().expect("one flag per contact"));
 }

@@ -72,7 +72,8 @@ pub fn remesh(ctx: &Context, state: &State, split: Split) -> Mesh {
     let scene = ctx.scene;
     let p = &state.particles;
     let rigid = &state.rigid;
-    let exclude = |c: [f64; 2]| rigid.iter().any(|r| r.shape.contains(c));
+    let boxes = crate::geometry::BoxGrid::new(rigid.iter().map(|r| r.shape.bbox()).collect());
+    let exclude = |c: [f64; 2]| boxes.near(c).any(|k| rigid[k].shape.contains(c));
     let (alpha, keep) = (scene.mesh.alpha, scene.mesh.alpha_keep());
     let part_tris: Vec<Vec<[u64; 3]>> = split
         .clouds
