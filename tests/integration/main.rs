@@ -15,7 +15,6 @@ mod assembly_parts;
 mod cli;
 mod config_scenes;
 mod contact_forces;
-mod fuzz;
 mod output_files;
 mod output_vtk;
 mod partition_mesh;

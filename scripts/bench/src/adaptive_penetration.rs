@@ -248,7 +248,7 @@ mod tests {
     #[test]
     fn the_shift_moves_all_but_the_footing_by_half_the_finest_zone_spacing() {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("configs/footing_penetration.toml");
+            .join("../../configs/footing_penetration.toml");
         let before = Scene::load(&path).unwrap();
         let mut after = before.clone();
         shift_beside(&mut after, "footing");

@@ -265,9 +265,9 @@ mod tests {
     /// corners in place, and the soil's hole on the pipe.
     #[test]
     fn the_trench_moves_its_pipe_and_the_bottom_of_its_slot_only() {
-        let path = Path::new("configs/pipe_trench.toml");
-        let base = Scene::load(path).unwrap();
-        let p = pipe_index(&base, path).unwrap();
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/pipe_trench.toml");
+        let base = Scene::load(&path).unwrap();
+        let p = pipe_index(&base, &path).unwrap();
         let moved = trench_at(&base, p, 3.5);
         let (d, z) = depth_of(&moved, p);
         assert!(

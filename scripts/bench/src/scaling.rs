@@ -490,7 +490,10 @@ mod tests {
 
     #[test]
     fn the_spacing_search_hits_the_count() {
-        let base = Scene::load(Path::new("configs/footing_tresca.toml")).expect("scene loads");
+        let base = Scene::load(
+            &Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/footing_tresca.toml"),
+        )
+        .expect("scene loads");
         let (h, n) = spacing_for(&base, 2000);
         assert!(n.abs_diff(2000) <= 40, "{n} particles at h = {h}");
     }
