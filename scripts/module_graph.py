@@ -20,7 +20,7 @@ def modules():
     for f in os.listdir(ROOT):
         if f.endswith(".rs") and f not in ("lib.rs", "main.rs"):
             mods.add(f[:-3])
-        elif os.path.isdir(os.path.join(ROOT, f)) and f != "bin":
+        elif os.path.isdir(os.path.join(ROOT, f)):
             mods.add(f)
     return mods
 

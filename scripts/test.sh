@@ -5,7 +5,9 @@
 # first everything built without MPI — the unit tests, then the test
 # binaries tests/integration (the code's own promises), tests/validation
 # (published values, each test under about a minute) and
-# tests/validation_long (the runs of a minute or more) — then the two-rank
+# tests/validation_long (the runs of a minute or more), and the benchmark
+# crate's fuzz test (scripts/bench/tests/fuzz.rs, which runs the
+# target/release/pfem built first) — then the two-rank
 # tests with the `mpi` feature (`mpirun -n 2` against one process;
 # tests/mpi_ranks.rs, which Cargo builds only with that feature).
 set -euo pipefail
