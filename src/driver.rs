@@ -11,6 +11,7 @@ use crate::config::Scene;
 use crate::error::Error;
 use crate::output::write_json_atomic;
 use crate::parallel::{self, Comm};
+use crate::record::AdaptRecord;
 use crate::report::{self, Accumulated, ColumnReport, RunRecords, Summary};
 use crate::state::State;
 use crate::step::{self, Context, Timings};
@@ -283,18 +284,19 @@ pub fn run(
     Ok(Some(summary))
 }
 
-/// adapt.csv: one row per solve of an adapted step — step, cycle (0: the
-/// cloud the step started with), particles, objective.
-fn write_adapt_csv(path: &Path, rows: &[(usize, usize, usize, f64)]) -> Result<(), Error> {
+/// adapt.csv: one [`AdaptRecord`] per solve of an adapted step, with its
+/// header even when there is none.
+fn write_adapt_csv(path: &Path, rows: &[AdaptRecord]) -> Result<(), Error> {
     let csv_err = |e: csv::Error| Error::Io {
         path: path.to_path_buf(),
         source: std::io::Error::other(e),
     };
-    let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(["step", "cycle", "particles", "objective"])
-        .map_err(csv_err)?;
-    for (step, cycle, n, obj) in rows {
-        w.serialize((step, cycle, n, obj)).map_err(csv_err)?;
+    let mut w = csv::WriterBuilder::new()
+        .has_headers(false)
+        .from_writer(Vec::new());
+    w.write_record(AdaptRecord::header()).map_err(csv_err)?;
+    for r in rows {
+        w.serialize(r).map_err(csv_err)?;
     }
     let bytes = w.into_inner().map_err(|e| Error::Io {
         path: path.to_path_buf(),
@@ -303,12 +305,12 @@ fn write_adapt_csv(path: &Path, rows: &[(usize, usize, usize, f64)]) -> Result<(
     crate::output::write_bytes_atomic(path, &bytes).map_err(Error::from)
 }
 
-/// The rows of an adapt.csv that [`write_adapt_csv`] wrote: step, cycle,
-/// particles, objective, in order.
+/// The rows of an adapt.csv that [`write_adapt_csv`] wrote, in order, read
+/// by column name.
 ///
 /// # Errors
 /// [`Error::Io`] if the file does not read or a row does not parse.
-pub fn read_adapt_csv(path: &Path) -> Result<Vec<(usize, usize, usize, f64)>, Error> {
+pub fn read_adapt_csv(path: &Path) -> Result<Vec<AdaptRecord>, Error> {
     let csv_err = |e: csv::Error| Error::Io {
         path: path.to_path_buf(),
         source: std::io::Error::other(e),
@@ -402,14 +404,34 @@ fn write_timings(
 #[cfg(test)]
 mod tests {
     use super::{read_adapt_csv, write_adapt_csv};
+    use crate::record::AdaptRecord;
 
     #[test]
     fn adapt_csv_reads_back_the_rows_written() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("adapt.csv");
-        let rows = vec![(1, 0, 252, 5.512522056500239), (1, 1, 282, -0.1)];
+        let rows: Vec<AdaptRecord> = [(1, 0, 252, 5.512522056500239), (1, 1, 282, -0.1)]
+            .map(|(step, cycle, particles, objective)| AdaptRecord {
+                step,
+                cycle,
+                particles,
+                objective,
+            })
+            .to_vec();
         write_adapt_csv(&path, &rows).unwrap();
         assert_eq!(read_adapt_csv(&path).unwrap(), rows);
+        // The text of an adapt.csv of a run: the header, then the reals as
+        // the csv crate writes them.
+        assert_eq!(
+            std::fs::read_to_string(&path).unwrap(),
+            "step,cycle,particles,objective\n1,0,252,5.512522056500239\n1,1,282,-0.1\n"
+        );
+        write_adapt_csv(&path, &[]).unwrap();
+        assert_eq!(
+            std::fs::read_to_string(&path).unwrap(),
+            "step,cycle,particles,objective\n"
+        );
+        assert_eq!(read_adapt_csv(&path).unwrap(), []);
         std::fs::write(&path, "step,cycle,particles,objective\n1,0,x,5.5\n").unwrap();
         assert!(read_adapt_csv(&path).is_err());
     }

@@ -47,7 +47,8 @@ impl EnergyBudget {
             - self.dissipation_contact
     }
 
-    /// The sum of the magnitudes of all terms (those of [`SCALE_COLUMNS`]).
+    /// The sum of the magnitudes of all terms: the yardstick of a step's
+    /// residual.
     pub fn scale(&self) -> f64 {
         self.inertia.abs()
             + self.work_gravity_soil.abs()
@@ -67,6 +68,12 @@ impl EnergyBudget {
         } else {
             (self.inertia - self.right_side()).abs() / scale
         }
+    }
+
+    /// `|inertia − right side|`: the absolute misfit, the one figure that
+    /// means anything at rest, where every term is solver noise.
+    pub fn misfit(&self) -> f64 {
+        (self.inertia - self.right_side()).abs()
     }
 
     /// Adds a lumped node of mass `m`, old velocity `vn`, new `v`, under
@@ -92,51 +99,3 @@ impl EnergyBudget {
     }
 }
 
-/// The history.csv columns of the terms [`EnergyBudget::scale`] sums: the
-/// yardstick of a step's residual, also when read back from the file.
-pub const SCALE_COLUMNS: [&str; 7] = [
-    "energy_inertia",
-    "work_gravity_soil",
-    "work_gravity_bodies",
-    "work_applied",
-    "work_driven",
-    "dissipation_plastic",
-    "dissipation_contact",
-];
-
-/// Energy columns of history.csv, in order (`energy_residual` relative to
-/// the step's own terms, `energy_misfit` the absolute |inertia − right
-/// side|: at rest every term is solver noise and only the latter means
-/// anything).
-pub const HISTORY_ENERGY_COLUMNS: [&str; 11] = [
-    "energy_inertia",
-    "energy_kinetic_change",
-    "energy_numerical",
-    "work_gravity_soil",
-    "work_gravity_bodies",
-    "work_applied",
-    "work_driven",
-    "dissipation_plastic",
-    "dissipation_contact",
-    "energy_residual",
-    "energy_misfit",
-];
-
-impl EnergyBudget {
-    /// The values of [`HISTORY_ENERGY_COLUMNS`].
-    pub fn history_values(&self) -> [f64; 11] {
-        [
-            self.inertia,
-            self.kinetic_change,
-            self.numerical_dissipation,
-            self.work_gravity_soil,
-            self.work_gravity_bodies,
-            self.work_applied,
-            self.work_driven,
-            self.dissipation_plastic,
-            self.dissipation_contact,
-            self.residual(),
-            (self.inertia - self.right_side()).abs(),
-        ]
-    }
-}

@@ -1,33 +1,71 @@
-//! The typed records of a run: one [`StepRecord`] per step (history.csv)
-//! and one [`TimingRecord`] per step (timings.csv). The driver makes them,
-//! `crate::output` writes and reads them, `crate::report` and the tests
-//! read their fields, never column names.
+//! The typed records of a run: one [`StepRecord`] per step (history.csv),
+//! one [`TimingRecord`] per step (timings.csv), one [`AdaptRecord`] per
+//! solve of an adapted step (adapt.csv) and one [`SeriesEntry`] per VTK
+//! file of the series. The driver makes them, `crate::output` writes and
+//! reads them, `crate::report` and the tests read their fields, never
+//! column names or positions.
+//!
+//! Each CSV record is written and read through serde by the csv crate:
+//! the serde field names of its type are its columns (see [`columns`]),
+//! and a row is read back by column name. The reals of history.csv are
+//! written with Rust's `{}` for `f64` (the shortest text that parses back
+//! to the same bits, never an exponent; `NaN`, `inf`, `-inf` for
+//! non-finite values); those of timings.csv and adapt.csv with the csv
+//! crate's own float text.
 
-use crate::energy::{EnergyBudget, HISTORY_ENERGY_COLUMNS};
+use crate::energy::EnergyBudget;
+use serde::de::{self, DeserializeOwned, Deserializer, MapAccess, Visitor};
+use serde::ser::{SerializeTuple, Serializer};
+use serde::{Deserialize, Serialize};
 
-/// Per-body history.csv columns, in order, after `NAME_`: bounding-box
-/// lower-left corner, force of the soil, reference-point (centroid)
-/// position, displacement, velocity, angular velocity, rotation, moment.
-pub const HISTORY_BODY_COLUMNS: [&str; 13] = [
-    "x", "y", "fx", "fy", "cx", "cy", "dx", "dy", "vx", "vy", "omega", "angle", "moment",
-];
+/// The column names of a record type: the serde names of its fields, in
+/// order (those of the struct its serde form goes through, for a type
+/// with `#[serde(from = ...)]`); empty for a type that is not a struct.
+pub fn columns<'de, T: Deserialize<'de>>() -> &'static [&'static str] {
+    /// A deserializer that only notes the field names a struct asks for.
+    struct Fields<'a>(&'a mut &'static [&'static str]);
 
-/// The step-independent columns of history.csv, in order.
-pub const HISTORY_STEP_COLUMNS: [&str; 11] = [
-    "step",
-    "time",
-    "dt",
-    "retries",
-    "particles",
-    "elements",
-    "area",
-    "kinetic_energy",
-    "ipm_iterations",
-    "pressure_iterations",
-    "pressure_change",
-];
+    impl<'de> Deserializer<'de> for Fields<'_> {
+        type Error = de::value::Error;
 
-/// One row of history.csv.
+        fn deserialize_any<V: Visitor<'de>>(self, _: V) -> Result<V::Value, Self::Error> {
+            Err(de::Error::custom("not a struct"))
+        }
+
+        fn deserialize_struct<V: Visitor<'de>>(
+            self,
+            _name: &'static str,
+            fields: &'static [&'static str],
+            _visitor: V,
+        ) -> Result<V::Value, Self::Error> {
+            *self.0 = fields;
+            Err(de::Error::custom("only the field names are read"))
+        }
+
+        serde::forward_to_deserialize_any! {
+            bool i8 i16 i32 i64 i128 u8 u16 u32 u64 u128 f32 f64 char str string
+            bytes byte_buf option unit unit_struct newtype_struct seq tuple
+            tuple_struct map enum identifier ignored_any
+        }
+    }
+
+    let mut fields: &'static [&'static str] = &[];
+    // Always an error: the field names are all it is asked for.
+    let _ = T::deserialize(Fields(&mut fields));
+    fields
+}
+
+/// A real as Rust's `{}` writes it, for `#[serde(serialize_with)]`.
+fn real<S: Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {
+    s.collect_str(x)
+}
+
+/// One row of history.csv: the step's columns, then each rigid body's
+/// (named `NAME_x`, … after the body, see [`BodyRecord`]), then the energy
+/// columns ([`EnergyRecord`]). Its serde form is that row: written as the
+/// cells in order, read as a map from column name to cell (a row that
+/// `csv` reads with its header), bodies in the order of their first
+/// column.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct StepRecord {
     /// Step number (1-based).
@@ -58,9 +96,71 @@ pub struct StepRecord {
     pub energy: EnergyRecord,
 }
 
-/// A rigid body's columns of a step (named `NAME_x`, … in the header; see
-/// [`HISTORY_BODY_COLUMNS`]).
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+/// The step's own columns of history.csv (those of [`StepRecord`] before
+/// the bodies').
+#[derive(Serialize, Deserialize)]
+struct StepColumns {
+    step: usize,
+    #[serde(serialize_with = "real")]
+    time: f64,
+    #[serde(serialize_with = "real")]
+    dt: f64,
+    retries: u32,
+    particles: usize,
+    elements: usize,
+    #[serde(serialize_with = "real")]
+    area: f64,
+    #[serde(serialize_with = "real")]
+    kinetic_energy: f64,
+    ipm_iterations: u32,
+    pressure_iterations: u32,
+    #[serde(serialize_with = "real")]
+    pressure_change: f64,
+}
+
+impl StepColumns {
+    fn of(r: &StepRecord) -> Self {
+        StepColumns {
+            step: r.step,
+            time: r.time,
+            dt: r.dt,
+            retries: r.retries,
+            particles: r.particles,
+            elements: r.elements,
+            area: r.area,
+            kinetic_energy: r.kinetic_energy,
+            ipm_iterations: r.ipm_iterations,
+            pressure_iterations: r.pressure_iterations,
+            pressure_change: r.pressure_change,
+        }
+    }
+
+    fn record(self, bodies: Vec<BodyRecord>, energy: EnergyRecord) -> StepRecord {
+        StepRecord {
+            step: self.step,
+            time: self.time,
+            dt: self.dt,
+            retries: self.retries,
+            particles: self.particles,
+            elements: self.elements,
+            area: self.area,
+            kinetic_energy: self.kinetic_energy,
+            ipm_iterations: self.ipm_iterations,
+            pressure_iterations: self.pressure_iterations,
+            pressure_change: self.pressure_change,
+            bodies,
+            energy,
+        }
+    }
+}
+
+/// A rigid body's columns of a step, `NAME_` and the names of its serde
+/// form: bounding-box lower-left corner `x`, `y`, force of the soil `fx`,
+/// `fy`, reference-point (centroid) position `cx`, `cy`, displacement
+/// `dx`, `dy`, velocity `vx`, `vy`, angular velocity `omega`, rotation
+/// `angle`, moment `moment`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(from = "BodyColumns", into = "BodyColumns")]
 pub struct BodyRecord {
     /// Lower-left corner of its bounding box at the start of the step.
     pub x: [f64; 2],
@@ -80,50 +180,86 @@ pub struct BodyRecord {
     pub moment: f64,
 }
 
-impl BodyRecord {
-    /// The values in the order of [`HISTORY_BODY_COLUMNS`].
-    pub fn values(&self) -> [f64; 13] {
-        let (x, f, c, d, v) = (
-            self.x,
-            self.force,
-            self.centroid,
-            self.displacement,
-            self.velocity,
-        );
-        [
-            x[0],
-            x[1],
-            f[0],
-            f[1],
-            c[0],
-            c[1],
-            d[0],
-            d[1],
-            v[0],
-            v[1],
-            self.omega,
-            self.angle,
-            self.moment,
-        ]
-    }
+/// The serde form of [`BodyRecord`]: one field per column.
+#[derive(Serialize, Deserialize)]
+struct BodyColumns {
+    #[serde(serialize_with = "real")]
+    x: f64,
+    #[serde(serialize_with = "real")]
+    y: f64,
+    #[serde(serialize_with = "real")]
+    fx: f64,
+    #[serde(serialize_with = "real")]
+    fy: f64,
+    #[serde(serialize_with = "real")]
+    cx: f64,
+    #[serde(serialize_with = "real")]
+    cy: f64,
+    #[serde(serialize_with = "real")]
+    dx: f64,
+    #[serde(serialize_with = "real")]
+    dy: f64,
+    #[serde(serialize_with = "real")]
+    vx: f64,
+    #[serde(serialize_with = "real")]
+    vy: f64,
+    #[serde(serialize_with = "real")]
+    omega: f64,
+    #[serde(serialize_with = "real")]
+    angle: f64,
+    #[serde(serialize_with = "real")]
+    moment: f64,
+}
 
-    /// The record of the values in the order of [`HISTORY_BODY_COLUMNS`].
-    pub fn from_values(v: &[f64]) -> Self {
-        BodyRecord {
-            x: [v[0], v[1]],
-            force: [v[2], v[3]],
-            centroid: [v[4], v[5]],
-            displacement: [v[6], v[7]],
-            velocity: [v[8], v[9]],
-            omega: v[10],
-            angle: v[11],
-            moment: v[12],
+impl From<BodyRecord> for BodyColumns {
+    fn from(b: BodyRecord) -> Self {
+        let [x, y] = b.x;
+        let [fx, fy] = b.force;
+        let [cx, cy] = b.centroid;
+        let [dx, dy] = b.displacement;
+        let [vx, vy] = b.velocity;
+        BodyColumns {
+            x,
+            y,
+            fx,
+            fy,
+            cx,
+            cy,
+            dx,
+            dy,
+            vx,
+            vy,
+            omega: b.omega,
+            angle: b.angle,
+            moment: b.moment,
         }
     }
 }
 
-/// The energy columns of a step (see [`HISTORY_ENERGY_COLUMNS`]).
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+impl From<BodyColumns> for BodyRecord {
+    fn from(c: BodyColumns) -> Self {
+        BodyRecord {
+            x: [c.x, c.y],
+            force: [c.fx, c.fy],
+            centroid: [c.cx, c.cy],
+            displacement: [c.dx, c.dy],
+            velocity: [c.vx, c.vy],
+            omega: c.omega,
+            angle: c.angle,
+            moment: c.moment,
+        }
+    }
+}
+
+/// The energy columns of a step: the budget's terms (`energy_inertia`,
+/// `energy_kinetic_change`, `energy_numerical`, `work_gravity_soil`,
+/// `work_gravity_bodies`, `work_applied`, `work_driven`,
+/// `dissipation_plastic`, `dissipation_contact`), then `energy_residual`
+/// (relative to the step's own terms) and `energy_misfit` (the absolute
+/// |inertia − right side|: at rest every term is solver noise and only
+/// the latter means anything).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(from = "EnergyColumns", into = "EnergyColumns")]
 pub struct EnergyRecord {
     /// The step's budget.
     pub budget: EnergyBudget,
@@ -133,41 +269,79 @@ pub struct EnergyRecord {
     pub misfit: f64,
 }
 
+/// The serde form of [`EnergyRecord`]: one field per column.
+#[derive(Serialize, Deserialize)]
+struct EnergyColumns {
+    #[serde(serialize_with = "real")]
+    energy_inertia: f64,
+    #[serde(serialize_with = "real")]
+    energy_kinetic_change: f64,
+    #[serde(serialize_with = "real")]
+    energy_numerical: f64,
+    #[serde(serialize_with = "real")]
+    work_gravity_soil: f64,
+    #[serde(serialize_with = "real")]
+    work_gravity_bodies: f64,
+    #[serde(serialize_with = "real")]
+    work_applied: f64,
+    #[serde(serialize_with = "real")]
+    work_driven: f64,
+    #[serde(serialize_with = "real")]
+    dissipation_plastic: f64,
+    #[serde(serialize_with = "real")]
+    dissipation_contact: f64,
+    #[serde(serialize_with = "real")]
+    energy_residual: f64,
+    #[serde(serialize_with = "real")]
+    energy_misfit: f64,
+}
+
+impl From<EnergyRecord> for EnergyColumns {
+    fn from(e: EnergyRecord) -> Self {
+        let b = e.budget;
+        EnergyColumns {
+            energy_inertia: b.inertia,
+            energy_kinetic_change: b.kinetic_change,
+            energy_numerical: b.numerical_dissipation,
+            work_gravity_soil: b.work_gravity_soil,
+            work_gravity_bodies: b.work_gravity_bodies,
+            work_applied: b.work_applied,
+            work_driven: b.work_driven,
+            dissipation_plastic: b.dissipation_plastic,
+            dissipation_contact: b.dissipation_contact,
+            energy_residual: e.residual,
+            energy_misfit: e.misfit,
+        }
+    }
+}
+
+impl From<EnergyColumns> for EnergyRecord {
+    fn from(c: EnergyColumns) -> Self {
+        EnergyRecord {
+            budget: EnergyBudget {
+                inertia: c.energy_inertia,
+                kinetic_change: c.energy_kinetic_change,
+                numerical_dissipation: c.energy_numerical,
+                work_gravity_soil: c.work_gravity_soil,
+                work_gravity_bodies: c.work_gravity_bodies,
+                work_applied: c.work_applied,
+                work_driven: c.work_driven,
+                dissipation_plastic: c.dissipation_plastic,
+                dissipation_contact: c.dissipation_contact,
+            },
+            residual: c.energy_residual,
+            misfit: c.energy_misfit,
+        }
+    }
+}
+
 impl EnergyRecord {
     /// The record of a budget.
     pub fn of(budget: &EnergyBudget) -> Self {
-        let v = budget.history_values();
         EnergyRecord {
             budget: *budget,
-            residual: v[9],
-            misfit: v[10],
-        }
-    }
-
-    /// The values in the order of [`HISTORY_ENERGY_COLUMNS`].
-    pub fn values(&self) -> [f64; 11] {
-        let mut v = self.budget.history_values();
-        v[9] = self.residual;
-        v[10] = self.misfit;
-        v
-    }
-
-    /// The record of the values in the order of [`HISTORY_ENERGY_COLUMNS`].
-    pub fn from_values(v: &[f64]) -> Self {
-        EnergyRecord {
-            budget: EnergyBudget {
-                inertia: v[0],
-                kinetic_change: v[1],
-                numerical_dissipation: v[2],
-                work_gravity_soil: v[3],
-                work_gravity_bodies: v[4],
-                work_applied: v[5],
-                work_driven: v[6],
-                dissipation_plastic: v[7],
-                dissipation_contact: v[8],
-            },
-            residual: v[9],
-            misfit: v[10],
+            residual: budget.residual(),
+            misfit: budget.misfit(),
         }
     }
 
@@ -177,54 +351,150 @@ impl EnergyRecord {
     }
 }
 
+/// The part of a history.csv row a column belongs to.
+enum Column<'a> {
+    Step,
+    /// A rigid body's column: its name and the column of [`BodyRecord`].
+    Body(&'a str, &'a str),
+    Energy,
+}
+
+impl<'a> Column<'a> {
+    /// The part of column `name`; `None` for a column no history has.
+    fn of(name: &'a str) -> Option<Self> {
+        if columns::<StepColumns>().contains(&name) {
+            Some(Column::Step)
+        } else if columns::<EnergyRecord>().contains(&name) {
+            Some(Column::Energy)
+        } else {
+            let (body, column) = name.rsplit_once('_')?;
+            columns::<BodyRecord>()
+                .contains(&column)
+                .then_some(Column::Body(body, column))
+        }
+    }
+}
+
+/// Some of a row's cells with their column names, to deserialize a record
+/// from by name.
+#[derive(Default)]
+struct Cells {
+    names: csv::StringRecord,
+    cells: csv::StringRecord,
+}
+
+impl Cells {
+    fn push(&mut self, name: &str, cell: &str) {
+        self.names.push_field(name);
+        self.cells.push_field(cell);
+    }
+
+    fn read<T: DeserializeOwned>(&self) -> Result<T, csv::Error> {
+        self.cells.deserialize(Some(&self.names))
+    }
+}
+
+impl Serialize for StepRecord {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut row = s.serialize_tuple(self.bodies.len() + 2)?;
+        row.serialize_element(&StepColumns::of(self))?;
+        for b in &self.bodies {
+            row.serialize_element(b)?;
+        }
+        row.serialize_element(&self.energy)?;
+        row.end()
+    }
+}
+
+impl<'de> Deserialize<'de> for StepRecord {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Row;
+
+        impl<'de> Visitor<'de> for Row {
+            type Value = StepRecord;
+
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a history.csv row, by column name")
+            }
+
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<StepRecord, A::Error> {
+                let (mut step, mut energy) = (Cells::default(), Cells::default());
+                let mut bodies: Vec<(String, Cells)> = Vec::new();
+                while let Some((name, cell)) = map.next_entry::<String, String>()? {
+                    match Column::of(&name) {
+                        Some(Column::Step) => step.push(&name, &cell),
+                        Some(Column::Energy) => energy.push(&name, &cell),
+                        Some(Column::Body(body, column)) => {
+                            match bodies.iter_mut().find(|(b, _)| b == body) {
+                                Some((_, cells)) => cells.push(column, &cell),
+                                None => {
+                                    let mut cells = Cells::default();
+                                    cells.push(column, &cell);
+                                    bodies.push((body.to_string(), cells));
+                                }
+                            }
+                        }
+                        None => {
+                            return Err(de::Error::custom(format!(
+                                "no history has a column {name:?}"
+                            )))
+                        }
+                    }
+                }
+                let bodies = bodies
+                    .iter()
+                    .map(|(_, cells)| cells.read())
+                    .collect::<Result<_, _>>()
+                    .map_err(de::Error::custom)?;
+                let energy = energy.read().map_err(de::Error::custom)?;
+                let step: StepColumns = step.read().map_err(de::Error::custom)?;
+                Ok(step.record(bodies, energy))
+            }
+        }
+
+        d.deserialize_map(Row)
+    }
+}
+
 impl StepRecord {
     /// Number of columns of a history with `bodies` rigid bodies.
     pub fn width(bodies: usize) -> usize {
-        HISTORY_STEP_COLUMNS.len()
-            + bodies * HISTORY_BODY_COLUMNS.len()
-            + HISTORY_ENERGY_COLUMNS.len()
+        columns::<StepColumns>().len()
+            + bodies * columns::<BodyRecord>().len()
+            + columns::<EnergyRecord>().len()
     }
 
     /// The header of a history with rigid bodies `names`.
     pub fn header(names: &[String]) -> Vec<String> {
-        let mut h: Vec<String> = HISTORY_STEP_COLUMNS.iter().map(|s| s.to_string()).collect();
+        let mut h: Vec<String> = columns::<StepColumns>()
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
         for n in names {
-            h.extend(HISTORY_BODY_COLUMNS.iter().map(|c| format!("{n}_{c}")));
+            h.extend(columns::<BodyRecord>().iter().map(|c| format!("{n}_{c}")));
         }
-        h.extend(HISTORY_ENERGY_COLUMNS.iter().map(|s| s.to_string()));
+        h.extend(columns::<EnergyRecord>().iter().map(|s| s.to_string()));
         h
     }
 
-    /// The record of one row of numbers with `bodies` rigid bodies.
-    pub fn from_values(v: &[f64], bodies: usize) -> Self {
-        let nb = HISTORY_BODY_COLUMNS.len();
-        let e = HISTORY_STEP_COLUMNS.len() + bodies * nb;
-        StepRecord {
-            step: v[0] as usize,
-            time: v[1],
-            dt: v[2],
-            retries: v[3] as u32,
-            particles: v[4] as usize,
-            elements: v[5] as usize,
-            area: v[6],
-            kinetic_energy: v[7],
-            ipm_iterations: v[8] as u32,
-            pressure_iterations: v[9] as u32,
-            pressure_change: v[10],
-            bodies: (0..bodies)
-                .map(|b| {
-                    let s = HISTORY_STEP_COLUMNS.len() + b * nb;
-                    BodyRecord::from_values(&v[s..s + nb])
-                })
-                .collect(),
-            energy: EnergyRecord::from_values(&v[e..]),
+    /// The rigid bodies of a history's header, in the order of their first
+    /// column; `None` if a column is none that a history has.
+    pub fn bodies_of(header: &[String]) -> Option<Vec<String>> {
+        let mut names: Vec<String> = Vec::new();
+        for h in header {
+            if let Column::Body(body, _) = Column::of(h)? {
+                if !names.iter().any(|n| n == body) {
+                    names.push(body.to_string());
+                }
+            }
         }
+        Some(names)
     }
 }
 
 /// One row of timings.csv: the wall seconds of a step's phases, every
 /// retried attempt and pressure pass included.
-#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct TimingRecord {
     /// Step number (1-based).
     pub step: usize,
@@ -241,8 +511,94 @@ pub struct TimingRecord {
 impl TimingRecord {
     /// The header of timings.csv.
     pub fn header() -> Vec<String> {
-        ["step", "t_mesh", "t_assemble", "t_solve", "t_output"]
-            .map(String::from)
-            .to_vec()
+        columns::<Self>().iter().map(|s| s.to_string()).collect()
     }
 }
+
+/// One row of adapt.csv: a solve of an adapted step. In checkpoint.json
+/// it is kept as the tuple `[step, cycle, particles, objective]` (see
+/// [`adapt_tuples`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct AdaptRecord {
+    /// Step number (1-based).
+    pub step: usize,
+    /// Cycle of the step: 0 for the cloud the step started with.
+    pub cycle: usize,
+    /// Particles of the cloud solved.
+    pub particles: usize,
+    /// Objective of the solve.
+    pub objective: f64,
+}
+
+impl AdaptRecord {
+    /// The header of adapt.csv.
+    pub fn header() -> Vec<String> {
+        columns::<Self>().iter().map(|s| s.to_string()).collect()
+    }
+}
+
+/// `#[serde(with)]` for a list of [`AdaptRecord`]s as tuples
+/// `[step, cycle, particles, objective]`, the form checkpoint.json has.
+pub mod adapt_tuples {
+    use super::AdaptRecord;
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    type Tuple = (usize, usize, usize, f64);
+
+    /// Writes `rows` as a list of tuples.
+    ///
+    /// # Errors
+    /// As the serializer's.
+    pub fn serialize<S: Serializer>(rows: &[AdaptRecord], s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(
+            rows.iter()
+                .map(|r| (r.step, r.cycle, r.particles, r.objective)),
+        )
+    }
+
+    /// Reads a list of tuples.
+    ///
+    /// # Errors
+    /// As the deserializer's.
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<AdaptRecord>, D::Error> {
+        let rows = Vec::<Tuple>::deserialize(d)?;
+        Ok(rows
+            .into_iter()
+            .map(|(step, cycle, particles, objective)| AdaptRecord {
+                step,
+                cycle,
+                particles,
+                objective,
+            })
+            .collect())
+    }
+}
+
+/// One data file of the VTK series (series.pvd): the time it shows, its
+/// name, and its part (0 the soil, 1 the rigid bodies). Its serde form is
+/// the tuple `[time, file, part]`, as checkpoint.json keeps it.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(from = "(f64, String, u32)", into = "(f64, String, u32)")]
+pub struct SeriesEntry {
+    /// Time of the step written.
+    pub time: f64,
+    /// File name, relative to the series' directory.
+    pub file: String,
+    /// Part: several parts at one time are shown together.
+    pub part: u32,
+}
+
+impl From<(f64, String, u32)> for SeriesEntry {
+    fn from((time, file, part): (f64, String, u32)) -> Self {
+        SeriesEntry { time, file, part }
+    }
+}
+
+impl From<SeriesEntry> for (f64, String, u32) {
+    fn from(e: SeriesEntry) -> Self {
+        (e.time, e.file, e.part)
+    }
+}
+
+#[cfg(test)]
+mod tests;

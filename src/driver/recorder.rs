@@ -6,7 +6,7 @@ use super::frame::{write_rigid, write_soil};
 use super::{Checkpoint, RunOptions};
 use crate::error::Error;
 use crate::output::{write_json_atomic, History, Series, TimingLog};
-use crate::record::{BodyRecord, EnergyRecord, StepRecord, TimingRecord};
+use crate::record::{AdaptRecord, BodyRecord, EnergyRecord, SeriesEntry, StepRecord, TimingRecord};
 use crate::report::{Accumulated, ColumnReport, LastStep};
 use crate::solve::Accuracy;
 use crate::state::State;
@@ -65,8 +65,8 @@ impl<'a> Recorder<'a> {
         // Every rank writes into the directory rank 0 made.
         ctx.comm.barrier();
         let mut series = Series::default();
-        for (t, f, part) in &acc.series {
-            series.push_part(*t, f.clone(), *part);
+        for e in &acc.series {
+            series.push_part(e.time, e.file.clone(), e.part);
         }
         let bar = progress_bar(
             ctx.scene.time.steps as u64,
@@ -144,13 +144,21 @@ impl<'a> Recorder<'a> {
             compress,
         )?;
         self.series.push(state.time, &file);
-        self.acc.series.push((state.time, file, 0));
+        self.acc.series.push(SeriesEntry {
+            time: state.time,
+            file,
+            part: 0,
+        });
         if comm.is_root() {
             if !state.rigid.is_empty() {
                 let rfile = format!("rigid_{step:05}.vtu");
                 write_rigid(&self.out.join(&rfile), &state.rigid, res)?;
                 self.series.push_part(state.time, &rfile, 1);
-                self.acc.series.push((state.time, rfile, 1));
+                self.acc.series.push(SeriesEntry {
+                    time: state.time,
+                    file: rfile,
+                    part: 1,
+                });
             }
             self.series.write(&self.out.join("series.pvd"))?;
         }
@@ -171,7 +179,12 @@ impl<'a> Recorder<'a> {
         let step = state.step + 1;
         let root = self.ctx.comm.is_root();
         for (k, c) in solved.adapt.iter().enumerate() {
-            acc.adapt.push((step, k, c.particles, c.objective));
+            acc.adapt.push(AdaptRecord {
+                step,
+                cycle: k,
+                particles: c.particles,
+                objective: c.objective,
+            });
             if root {
                 eprintln!(
                     "adapt: step {step} cycle {k}: {} particles, objective {:.9}, {:.2} s",

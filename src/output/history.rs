@@ -1,69 +1,13 @@
 //! `history.csv`: one typed [`StepRecord`] per step, written and read with
-//! the `csv` crate; `timings.csv`: the wall-clock seconds of each step,
-//! kept apart so that history.csv is the same bytes for the same scene.
-//!
-//! Real values are written with Rust's `{}` for `f64` (the shortest text
-//! that parses back to the same bits; `NaN`, `inf`, `-inf` for non-finite
-//! values), so the file is deterministic and round-trips exactly.
+//! the `csv` crate through its serde form (see `crate::record`);
+//! `timings.csv`: the wall-clock seconds of each step, kept apart so that
+//! history.csv is the same bytes for the same scene.
 
 use super::OutputError;
-use crate::energy::HISTORY_ENERGY_COLUMNS;
-use crate::record::{StepRecord, TimingRecord, HISTORY_BODY_COLUMNS, HISTORY_STEP_COLUMNS};
-use serde::ser::{SerializeSeq, Serializer};
+use crate::record::{StepRecord, TimingRecord};
 use serde::Serialize;
 use std::fs::File;
 use std::path::{Path, PathBuf};
-
-/// A cell of a CSV row: integers as integers, reals through `{}`.
-enum Cell {
-    Int(u64),
-    Real(f64),
-}
-
-impl Serialize for Cell {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        match *self {
-            Cell::Int(i) => s.serialize_u64(i),
-            Cell::Real(x) => s.collect_str(&x),
-        }
-    }
-}
-
-/// A row as a flat sequence of cells.
-struct Row(Vec<Cell>);
-
-impl Serialize for Row {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let mut seq = s.serialize_seq(Some(self.0.len()))?;
-        for c in &self.0 {
-            seq.serialize_element(c)?;
-        }
-        seq.end()
-    }
-}
-
-/// A step record as a CSV row.
-fn row(r: &StepRecord) -> Row {
-    use Cell::{Int, Real};
-    let mut cells = vec![
-        Int(r.step as u64),
-        Real(r.time),
-        Real(r.dt),
-        Int(r.retries.into()),
-        Int(r.particles as u64),
-        Int(r.elements as u64),
-        Real(r.area),
-        Real(r.kinetic_energy),
-        Int(r.ipm_iterations.into()),
-        Int(r.pressure_iterations.into()),
-        Real(r.pressure_change),
-    ];
-    for b in &r.bodies {
-        cells.extend(b.values().map(Real));
-    }
-    cells.extend(r.energy.values().map(Real));
-    Row(cells)
-}
 
 /// An append-only CSV log with a fixed header, flushed after every row.
 #[derive(Debug)]
@@ -238,8 +182,9 @@ impl History {
         names: &[String],
         keep_rows: usize,
     ) -> Result<(Self, Vec<StepRecord>), OutputError> {
-        let (log, rows) = CsvLog::resume(path, &StepRecord::header(names), keep_rows)?;
-        let records = parse_rows(path, &rows, names.len())?;
+        let header = StepRecord::header(names);
+        let (log, rows) = CsvLog::resume(path, &header, keep_rows)?;
+        let records = parse_rows(path, &header, &rows)?;
         let history = History {
             log,
             bodies: names.len(),
@@ -260,7 +205,7 @@ impl History {
                 found: StepRecord::width(record.bodies.len()),
             });
         }
-        self.log.append(row(record))
+        self.log.append(record)
     }
 
     /// Number of rows written so far.
@@ -316,25 +261,10 @@ impl HistoryFile {
     /// if its header is not a history's or a field is not a number.
     pub fn read(path: &Path) -> Result<Self, OutputError> {
         let (header, rows) = read_records(path)?;
-        let (fixed, nb, ne) = (
-            HISTORY_STEP_COLUMNS.len(),
-            HISTORY_BODY_COLUMNS.len(),
-            HISTORY_ENERGY_COLUMNS.len(),
-        );
-        let between = header.len().checked_sub(fixed + ne).filter(|n| n % nb == 0);
-        let Some(between) = between else {
-            return Err(OutputError::invalid(path, "its header is not a history's"));
-        };
-        let bodies: Vec<String> = (0..between / nb)
-            .map(|b| {
-                let h = &header[fixed + b * nb];
-                h.strip_suffix("_x").unwrap_or(h).to_string()
-            })
-            .collect();
-        if StepRecord::header(&bodies) != header {
-            return Err(OutputError::invalid(path, "its header is not a history's"));
-        }
-        let records = parse_rows(path, &rows, bodies.len())?;
+        let bodies = StepRecord::bodies_of(&header)
+            .filter(|bodies| StepRecord::header(bodies) == header)
+            .ok_or_else(|| OutputError::invalid(path, "its header is not a history's"))?;
+        let records = parse_rows(path, &header, &rows)?;
         Ok(HistoryFile { bodies, records })
     }
 
@@ -344,19 +274,18 @@ impl HistoryFile {
     }
 }
 
-/// History rows (of a header with `bodies` rigid bodies) as records.
+/// History rows, read by the names of `header`, as records.
 fn parse_rows(
     path: &Path,
+    header: &[String],
     rows: &[csv::StringRecord],
-    bodies: usize,
 ) -> Result<Vec<StepRecord>, OutputError> {
+    let names = csv::StringRecord::from(header.to_vec());
     rows.iter()
         .enumerate()
         .map(|(k, r)| {
-            let v: Vec<f64> = r
-                .deserialize(None)
-                .map_err(|e| OutputError::invalid(path, format!("row {}: {e}", k + 1)))?;
-            Ok(StepRecord::from_values(&v, bodies))
+            r.deserialize(Some(&names))
+                .map_err(|e| OutputError::invalid(path, format!("row {}: {e}", k + 1)))
         })
         .collect()
 }

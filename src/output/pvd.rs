@@ -1,18 +1,19 @@
 //! ParaView `.pvd` collections: a time series of data files.
 
 use super::{write_bytes_atomic, OutputError};
+use crate::record::SeriesEntry;
 use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
 use std::path::Path;
 
-/// A ParaView collection (`series.pvd`): one `(time, file, part)` entry per
-/// written data file, kept in push order.
+/// A ParaView collection (`series.pvd`): one [`SeriesEntry`] per written
+/// data file, kept in push order.
 ///
 /// File names are written as given; make them relative to the `.pvd` file's
 /// directory so the output folder can be moved.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Series {
-    entries: Vec<(f64, String, u32)>,
+    entries: Vec<SeriesEntry>,
 }
 
 impl Series {
@@ -29,11 +30,15 @@ impl Series {
     /// Adds `file` at time `time` as part `part` (several parts at one time
     /// are shown together, e.g. the soil and the rigid bodies).
     pub fn push_part(&mut self, time: f64, file: impl Into<String>, part: u32) {
-        self.entries.push((time, file.into(), part));
+        self.entries.push(SeriesEntry {
+            time,
+            file: file.into(),
+            part,
+        });
     }
 
-    /// The entries `(time, file, part)` in push order.
-    pub fn entries(&self) -> &[(f64, String, u32)] {
+    /// The entries in push order.
+    pub fn entries(&self) -> &[SeriesEntry] {
         &self.entries
     }
 
@@ -45,7 +50,9 @@ impl Series {
     /// # Errors
     /// [`OutputError::InvalidData`] (naming `path`) for a non-finite time.
     pub fn to_xml(&self, path: &Path) -> Result<String, OutputError> {
-        if let Some((time, file, _)) = self.entries.iter().find(|e| !e.0.is_finite()) {
+        if let Some(SeriesEntry { time, file, .. }) =
+            self.entries.iter().find(|e| !e.time.is_finite())
+        {
             return Err(OutputError::invalid(
                 path,
                 format!("entry `{file}` has the non-finite time {time}"),
@@ -60,7 +67,7 @@ impl Series {
                 ])
                 .write_inner_content(|w| {
                     w.create_element("Collection").write_inner_content(|w| {
-                        for (time, file, part) in &self.entries {
+                        for SeriesEntry { time, file, part } in &self.entries {
                             w.create_element("DataSet")
                                 .with_attributes([
                                     ("timestep", time.to_string().as_str()),

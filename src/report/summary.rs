@@ -7,7 +7,7 @@ use super::{
     ColumnSummary, EnergyTotals, PenetrationCurve, PenetrationSummary,
 };
 use crate::config::{ElementKind, Mode, Scene};
-use crate::record::StepRecord;
+use crate::record::{AdaptRecord, SeriesEntry, StepRecord};
 use crate::state::State;
 
 /// Figures carried from step to step (and through checkpoints) for the
@@ -15,7 +15,7 @@ use crate::state::State;
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Accumulated {
     /// VTK series entries written so far.
-    pub series: Vec<(f64, String, u32)>,
+    pub series: Vec<SeriesEntry>,
     /// Rigid-body forces of the first step.
     pub first_forces: Vec<[f64; 2]>,
     /// Rigid-body velocities of the first step (the direction its forces
@@ -43,9 +43,9 @@ pub struct Accumulated {
     /// (`time.stop_at_rest`).
     #[serde(default)]
     pub quiet_steps: usize,
-    /// Every solve of the adapted steps: (step, cycle, particles, objective).
-    #[serde(default)]
-    pub adapt: Vec<(usize, usize, usize, f64)>,
+    /// Every solve of the adapted steps.
+    #[serde(default, with = "crate::record::adapt_tuples")]
+    pub adapt: Vec<AdaptRecord>,
 }
 
 /// The figures of the last solved step.

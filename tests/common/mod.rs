@@ -100,7 +100,7 @@ pub fn read_adapt(dir: &Path) -> Vec<(usize, f64)> {
     pfem::driver::read_adapt_csv(&path)
         .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
         .into_iter()
-        .map(|(_, _, n, objective)| (n, objective))
+        .map(|r| (r.particles, r.objective))
         .collect()
 }
 

@@ -171,8 +171,8 @@ fn linear_mesh_round_trips_through_vtkio_and_meshio() {
          <DataSet timestep=\"0.25\" group=\"\" part=\"0\" file=\"particles_00001.vtu\"/>\n  \
          </Collection>\n</VTKFile>\n"
     );
-    for (_, file, _) in series.entries() {
-        assert!(dir.join(file).is_file());
+    for e in series.entries() {
+        assert!(dir.join(&e.file).is_file());
     }
     no_tmp_left(&dir);
 }

@@ -280,7 +280,7 @@ fn seeds(args: &Args, adaptive: &Scene, out: &Path) -> Result<(), pfem::Error> {
         let errors: Vec<(usize, f64)> =
             pfem::driver::read_adapt_csv(&runs_dir(out).join("adapt.csv"))?
                 .into_iter()
-                .map(|(_, _, n, nc)| (n, 100.0 * (nc - exact) / exact))
+                .map(|r| (r.particles, 100.0 * (r.objective - exact) / exact))
                 .collect();
         let Some(&(n, e)) = errors.last() else {
             continue;
