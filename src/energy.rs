@@ -98,4 +98,3 @@ impl EnergyBudget {
         self.work_gravity_soil += dt * m * (g[0] * v[0] + g[1] * v[1]);
     }
 }
-

@@ -19,20 +19,10 @@ fn a_column_at_fifty_times_its_dt_grows_dt_gradually_and_rests_beyond_the_static
     scene.output.checkpoint_every = 0;
     let out = crate::common::fresh_dir("step_size", "column_50dt");
     let s = crate::common::run_in_process(&scene, &out, 1);
-    let mut csv = csv::Reader::from_path(out.join("history.csv")).unwrap();
-    let header = csv.headers().unwrap().clone();
-    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
-    let (c_dt, c_retries, c_ke) = (col("dt"), col("retries"), col("kinetic_energy"));
-    let rows: Vec<(f64, u32, f64)> = csv
-        .records()
-        .map(|r| {
-            let r = r.unwrap();
-            (
-                r[c_dt].parse().unwrap(),
-                r[c_retries].parse().unwrap(),
-                r[c_ke].parse().unwrap(),
-            )
-        })
+    let rows: Vec<(f64, u32, f64)> = crate::common::read_history(&out.join("history.csv"))
+        .records
+        .iter()
+        .map(|r| (r.dt, r.retries, r.kinetic_energy))
         .collect();
     // Each step's Δt: at most the scene's, and at most the last one's
     // (twice it after a step without retry), halved per retry.
