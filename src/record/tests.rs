@@ -1,5 +1,7 @@
 use super::*;
+use crate::energy::EnergyBudget;
 use crate::output::{History, HistoryFile};
+use serde::de::DeserializeOwned;
 
 /// history.csv of tests/scenes/pipe_weight_small.toml cut to 4 steps, as
 /// the pfem of the hand-made cell writer wrote it: four rigid bodies.
