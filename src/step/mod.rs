@@ -133,37 +133,12 @@ pub fn solve_step(ctx: &Context, state: &State) -> Result<Solved, Error> {
     let timer = Timer::default();
     let split = timer.time(Phase::Mesh, || partition(ctx, state));
     let mesh = timer.time(Phase::Mesh, || remesh(ctx, state, split));
-    let accepted = retry::halving(ctx, state, &mesh, |dt| {
-        let mut solver = solve::Reuse::default();
-        let mut last: Option<Assembled> = None;
-        let objective_only = assemble::objective_only(ctx);
-        let (_, fields, iteration) = pressure::iterate(ctx, state, |p| {
-            let asm = timer.time(Phase::Assemble, || match last.take() {
-                Some(prev) if objective_only => {
-                    assemble::with_objective(ctx, state, &mesh, dt, p, prev)
-                }
-                _ => assemble(ctx, state, &mesh, dt, p),
-            });
-            let sol = timer.time(Phase::Solve, || {
-                solver.solve_on_root(ctx, &mesh, &asm.program)
-            });
-            let fields = sol.map(|sol| {
-                timer.time(Phase::Solve, || {
-                    recover::recover_on_root(ctx, state, &mesh, &asm, sol, dt, p)
-                })
-            });
-            last = Some(asm);
-            Ok(((), fields?))
-        })?;
-        let asm = last.expect("a pass assembled its program");
-        Ok(((asm, iteration), fields))
-    })?;
-    let ((assembled, pressure), fields) = (accepted.value, accepted.fields);
+    let accepted = retry::solve(ctx, state, &mesh, &timer)?;
     Ok(Solved {
         mesh,
-        assembled,
-        fields,
-        pressure,
+        assembled: accepted.assembled,
+        fields: accepted.fields,
+        pressure: accepted.pressure,
         dt: accepted.dt,
         retries: accepted.retries,
         timings: timer.timings(),

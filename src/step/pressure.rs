@@ -4,7 +4,6 @@
 //! it changes by no more than [`PRESSURE_TOLERANCE`] of its largest
 //! magnitude, or [`MAX_PRESSURE_ITERATIONS`] passes.
 
-use super::recover::StepResult;
 use super::Context;
 use crate::state::State;
 
@@ -36,11 +35,14 @@ impl PressureIteration {
 /// iteration.
 const ANDERSON_DEPTH: usize = 2;
 
-/// Runs `pass` with the state's lagged pressure, then (non-associated
-/// materials only) again until the recovered mean stress `G(p)` differs
-/// from the pressure `p` it was solved with by at most
-/// [`PRESSURE_TOLERANCE`] of its largest magnitude, or the cap is reached;
-/// returns the last pass's value.
+/// The pressure iteration of one attempt: the lagged pressure its next
+/// pass is solved with, the mixing of the passes so far and their count.
+///
+/// The first pass is solved with the state's lagged pressure; after it
+/// (non-associated materials only) the passes go on until the recovered
+/// mean stress `G(p)` differs from the pressure `p` it was solved with by
+/// at most [`PRESSURE_TOLERANCE`] of its largest magnitude, or the cap is
+/// reached.
 ///
 /// The fixed point `p = G(p)` is accelerated by Anderson mixing
 /// ([`Anderson`]): the next pressure is the combination of the last
@@ -48,45 +50,60 @@ const ANDERSON_DEPTH: usize = 2;
 /// substitution `p ← G(p)` on the second pass and whenever the residual
 /// grows. The converged answer is the same: a pass is accepted by the same
 /// test on its own input and output.
-///
-/// # Errors
-/// The error of the pass that failed, as it is.
-pub fn iterate<T, E>(
-    ctx: &Context,
-    state: &State,
-    mut pass: impl FnMut(&[f64]) -> Result<(T, StepResult), E>,
-) -> Result<(T, StepResult, PressureIteration), E> {
-    let mut pressure = state.particles.mean_stress.clone();
-    let mut mixing = Anderson::default();
-    let mut passes = 0;
-    loop {
-        let (value, res) = pass(&pressure)?;
-        passes += 1;
-        if !ctx.lagged {
-            return Ok((
-                value,
-                res,
-                PressureIteration {
-                    passes,
-                    change: 0.0,
-                },
-            ));
+#[derive(Debug)]
+pub struct Lagged {
+    /// Whether the passes go on after the first (`Context::lagged`).
+    iterates: bool,
+    /// The pressure the next pass is solved with.
+    pressure: Vec<f64>,
+    mixing: Anderson,
+    /// Passes so far.
+    passes: u32,
+}
+
+impl Lagged {
+    /// The iteration of an attempt of the step from `state`, before its
+    /// first pass.
+    pub fn new(ctx: &Context, state: &State) -> Self {
+        Lagged {
+            iterates: ctx.lagged,
+            pressure: state.particles.mean_stress.clone(),
+            mixing: Anderson::default(),
+            passes: 0,
         }
-        let scale = res
-            .mean_stress
+    }
+
+    /// The lagged pressure the next pass is solved with.
+    pub fn pressure(&self) -> &[f64] {
+        &self.pressure
+    }
+
+    /// Takes the mean stress `recovered` by a pass solved with
+    /// [`Lagged::pressure`]: how the iteration ended, when this pass ends
+    /// it; otherwise `None`, with the pressure of the next pass set.
+    pub fn after_pass(&mut self, recovered: &[f64]) -> Option<PressureIteration> {
+        self.passes += 1;
+        let passes = self.passes;
+        if !self.iterates {
+            return Some(PressureIteration {
+                passes,
+                change: 0.0,
+            });
+        }
+        let scale = recovered
             .iter()
             .fold(0.0f64, |m, p| m.max(p.abs()))
             .max(1e-300);
-        let change = res
-            .mean_stress
+        let change = recovered
             .iter()
-            .zip(&pressure)
+            .zip(&self.pressure)
             .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
         let change = change / scale;
         if change <= PRESSURE_TOLERANCE || passes >= MAX_PRESSURE_ITERATIONS {
-            return Ok((value, res, PressureIteration { passes, change }));
+            return Some(PressureIteration { passes, change });
         }
-        pressure = mixing.next(&pressure, &res.mean_stress);
+        self.pressure = self.mixing.next(&self.pressure, recovered);
+        None
     }
 }
 
