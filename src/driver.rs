@@ -1,12 +1,15 @@
 //! The run loop: a scene's steps from its initial state (or the latest
 //! checkpoint) to its end, with the records, VTK series, checkpoints and
-//! summary of every step. One step is [`crate::step::step`]; what is
-//! written of it is [`recorder::Recorder`]'s.
+//! summary of every step. One step is solved ([`step::solve_step`]),
+//! re-solved on an adapted cloud where the scene adapts it
+//! ([`adapt::cycles`]), recorded — what is written of it is
+//! [`recorder::Recorder`]'s — and the state advanced ([`step::update()`]).
 
 mod charts;
 mod frame;
 mod recorder;
 
+use crate::adapt;
 use crate::config::Scene;
 use crate::error::Error;
 use crate::output::write_json_atomic;
@@ -238,7 +241,11 @@ pub fn run(
         .and_then(|n| ColumnReport::new(scene, n));
     let mut rec = Recorder::open(&ctx, opts, &state, acc, column.as_ref())?;
     while state.step < scene.time.steps && !rec.at_rest {
-        let last_step = step::step(&ctx, &mut state, |state, solved| rec.observe(state, solved))?;
+        let started = Instant::now();
+        let solved = step::solve_step(&ctx, &state)?;
+        let (solved, cycles) = adapt::cycles(&ctx, &mut state, solved, started)?;
+        let last_step = rec.observe(&state, &solved, &cycles)?;
+        step::update(&ctx, &mut state, &solved);
         rec.checkpoint(&state, last_step)?;
     }
     rec.finish_progress();

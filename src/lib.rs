@@ -7,6 +7,7 @@
 
 pub mod config;
 pub use pfem_kernels as kernels;
+pub mod adapt;
 pub mod assembly;
 pub mod driver;
 pub mod energy;

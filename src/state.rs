@@ -30,7 +30,7 @@ pub struct State {
     pub next_dt: f64,
     /// The indicator level, as a share of the step's dissipation, down to
     /// which the first adapted step refined; later adapted steps refine
-    /// every element above it ([`crate::step::adapt`]; 0 before).
+    /// every element above it ([`crate::adapt`]; 0 before).
     #[serde(default)]
     pub adapt_level: f64,
 }

@@ -4,6 +4,7 @@
 
 use super::frame::{write_rigid, write_soil};
 use super::{Checkpoint, RunOptions};
+use crate::adapt::Cycle;
 use crate::error::Error;
 use crate::output::{write_json_atomic, History, Series, TimingLog};
 use crate::record::{BodyRecord, EnergyRecord, StepRecord, TimingRecord};
@@ -89,10 +90,16 @@ impl<'a> Recorder<'a> {
         })
     }
 
-    /// Sees a solved step before the update: decides whether the run is at
-    /// rest, writes the step's frame and records; returns whether this is
-    /// the run's last step.
-    pub fn observe(&mut self, state: &State, solved: &Solved) -> Result<bool, Error> {
+    /// Sees a solved step before the update, with the solves of its
+    /// adaptive cycles (none where it does not adapt): decides whether the
+    /// run is at rest, writes the step's frame and records; returns whether
+    /// this is the run's last step.
+    pub fn observe(
+        &mut self,
+        state: &State,
+        solved: &Solved,
+        cycles: &[Cycle],
+    ) -> Result<bool, Error> {
         let scene = self.ctx.scene;
         let res = &solved.fields;
         let step = state.step + 1;
@@ -123,7 +130,7 @@ impl<'a> Recorder<'a> {
             })?;
         }
         self.timings.add(&timings);
-        self.account(state, solved);
+        self.account(state, solved, cycles);
         if let Some(records) = &mut self.records {
             records.push(record);
         }
@@ -158,7 +165,7 @@ impl<'a> Recorder<'a> {
     }
 
     /// The step's share of the running figures.
-    fn account(&mut self, state: &State, solved: &Solved) {
+    fn account(&mut self, state: &State, solved: &Solved, cycles: &[Cycle]) {
         let (res, acc) = (&solved.fields, &mut self.acc);
         let first_step = acc.first_forces.is_empty();
         if first_step {
@@ -170,7 +177,7 @@ impl<'a> Recorder<'a> {
         acc.max_kinetic_energy = acc.max_kinetic_energy.max(res.kinetic_energy);
         let step = state.step + 1;
         let root = self.ctx.comm.is_root();
-        for (k, c) in solved.adapt.iter().enumerate() {
+        for (k, c) in cycles.iter().enumerate() {
             acc.adapt.push((step, k, c.particles, c.objective));
             if root {
                 eprintln!(

@@ -1,9 +1,14 @@
-//! One time step, phase by phase:
+//! The phases of one time step:
 //!
 //! ```text
-//! partition → remesh → ┌ assemble → solve → recover ┐ → (observe) → update
+//! partition → remesh → ┌ assemble → solve → recover ┐   …   update
 //!                      └── pressure passes, Δt/2 retries ┘
 //! ```
+//!
+//! [`solve_step`] runs the phases up to the solved fields, [`update()`]
+//! advances the state with them; between the two the run loop
+//! ([`crate::driver`]) may re-solve the step on an adapted cloud
+//! (`crate::adapt`) and records the step.
 //!
 //! Each phase returns a finished, typed value and runs inside a timer scope
 //! ([`timing`]). The geometric phases depend on the state only and run once;
@@ -14,7 +19,6 @@
 //! the attempt's solver ([`solve::Reuse`]). The data flow and the program's
 //! signs are described in `docs/design.md`.
 
-pub mod adapt;
 pub mod assemble;
 pub mod pressure;
 pub mod recover;
@@ -118,9 +122,6 @@ pub struct Solved {
     /// Wall seconds per phase, every attempt and pass included (output: 0;
     /// the observer times its own).
     pub timings: Timings,
-    /// The solves of an adapted step (`[adapt]`), the first on the cloud
-    /// the step started with; empty for a step that does not adapt.
-    pub adapt: Vec<adapt::Cycle>,
 }
 
 /// Solves one step from `state`: partition → remesh → (assemble → solve →
@@ -142,34 +143,7 @@ pub fn solve_step(ctx: &Context, state: &State) -> Result<Solved, Error> {
         dt: accepted.dt,
         retries: accepted.retries,
         timings: timer.timings(),
-        adapt: Vec::new(),
     })
-}
-
-/// One whole step: solves it ([`solve_step`]), lets `observe` see the
-/// configuration at the start of the step with the solved fields (output,
-/// records), then advances the state ([`update`]).
-///
-/// # Errors
-/// As [`solve_step`], or `observe`'s error (the state is then not advanced).
-pub fn step<T>(
-    ctx: &Context,
-    state: &mut State,
-    observe: impl FnOnce(&State, &Solved) -> Result<T, Error>,
-) -> Result<T, Error> {
-    let start = std::time::Instant::now();
-    let mut solved = solve_step(ctx, state)?;
-    if let Some(a) = &ctx.scene.adapt {
-        if adapt::adapts(a, state.step + 1) {
-            let first = start.elapsed().as_secs_f64();
-            let (last, cycles) = adapt::cycles(ctx, state, solved, first, a)?;
-            solved = last;
-            solved.adapt = cycles;
-        }
-    }
-    let seen = observe(state, &solved)?;
-    update(ctx, state, &solved);
-    Ok(seen)
 }
 
 /// The triangles of the mesh a step starting from `state` would build (one

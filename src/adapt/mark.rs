@@ -1,0 +1,109 @@
+//! The error indicator of a solved step and the elements it marks for
+//! refinement: by share (Dörfler marking) at the first adapted step, by
+//! level at later ones (docs/design.md §11, items 1, 2 and 7).
+
+use super::{len, sides};
+use crate::particles::Particles;
+use crate::scene::Adapt;
+use std::collections::{BTreeMap, BTreeSet};
+
+/// The error indicator of each element of `tris`: the jump of the plastic
+/// dissipation density `d = D_e/A_e` across its edges,
+/// `η_e = √A_e · Σ_f ½·|d_e − d_f|·L_ef` over the elements `f` that share
+/// an edge of length `L_ef` with `e` (boundary edges add nothing).
+///
+/// It is zero inside a uniformly deforming zone and inside rigid blocks,
+/// and large along the borders of the plastic zones (the velocity
+/// discontinuities of a rigid-plastic mechanism, which a continuous field
+/// can only smear over an element) and round the singular points (a
+/// footing's corners, the fan's centre). `√A_e` weights it by the
+/// element's size, like `h_e` in a residual estimator, so that refined
+/// elements fall back in the ranking. It reaches a given accuracy with
+/// fewer particles than `D_e` itself (docs/design.md §11, item 1).
+pub fn indicator(pos: &[[f64; 2]], tris: &[[u64; 3]], dissipation: &[f64]) -> Vec<f64> {
+    let area = |t: [u64; 3]| {
+        let (a, b, c) = (pos[t[0] as usize], pos[t[1] as usize], pos[t[2] as usize]);
+        0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])).abs()
+    };
+    let areas: Vec<f64> = tris.iter().map(|&t| area(t)).collect();
+    let density: Vec<f64> = dissipation.iter().zip(&areas).map(|(d, a)| d / a).collect();
+    let mut shared: BTreeMap<(u64, u64), Vec<usize>> = BTreeMap::new();
+    for (e, &t) in tris.iter().enumerate() {
+        for edge in sides(t) {
+            shared.entry(edge).or_default().push(e);
+        }
+    }
+    let mut eta = vec![0.0; tris.len()];
+    for (&(a, b), es) in &shared {
+        if let [e, f] = es[..] {
+            let jump = 0.5 * (density[e] - density[f]).abs() * len(pos, a, b);
+            eta[e] += jump;
+            eta[f] += jump;
+        }
+    }
+    for (x, a) in eta.iter_mut().zip(&areas) {
+        *x *= a.sqrt();
+    }
+    eta
+}
+
+/// The edges to refine of one cycle.
+#[derive(Debug, Clone, Default)]
+pub struct Marking {
+    /// The edges longer than `2·h_min` of the marked elements, as (lower
+    /// id, higher id), in order.
+    pub edges: BTreeSet<(u64, u64)>,
+    /// The indicator of the last element marked (0: none).
+    pub cut: f64,
+}
+
+impl Marking {
+    /// Marks elements of `tris` by the indicator `eta`, largest first:
+    /// every element above `level` where there is one, otherwise the
+    /// fewest that carry `adapt.share` of the indicator. Elements whose
+    /// edges are all shorter than `2·h_min` cannot take more particles and
+    /// are left out of the ranking: the share is of what the others carry,
+    /// or it would stay spent on them. With nothing left to carry it,
+    /// nothing is marked.
+    pub fn of(
+        p: &Particles,
+        tris: &[[u64; 3]],
+        eta: &[f64],
+        level: Option<f64>,
+        adapt: &Adapt,
+    ) -> Self {
+        let refinable = |t: [u64; 3]| {
+            sides(t)
+                .iter()
+                .any(|&(a, b)| len(&p.pos, a, b) >= 2.0 * adapt.h_min)
+        };
+        let order = ranked(eta, |e| eta[e] > 0.0 && refinable(tris[e]));
+        let total: f64 = order.iter().map(|&e| eta[e]).sum();
+        let mut marking = Marking::default();
+        let mut carried = 0.0;
+        for e in order {
+            let done = match level {
+                Some(l) => eta[e] < l,
+                None => carried >= adapt.share * total,
+            };
+            if done {
+                break;
+            }
+            carried += eta[e];
+            marking.cut = eta[e];
+            for (a, b) in sides(tris[e]) {
+                if len(&p.pos, a, b) >= 2.0 * adapt.h_min {
+                    marking.edges.insert((a, b));
+                }
+            }
+        }
+        marking
+    }
+}
+
+/// The elements `keep` admits, largest indicator first (ties by index).
+pub(super) fn ranked(eta: &[f64], keep: impl Fn(usize) -> bool) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..eta.len()).filter(|&e| keep(e)).collect();
+    order.sort_by(|&i, &j| eta[j].total_cmp(&eta[i]).then(i.cmp(&j)));
+    order
+}
