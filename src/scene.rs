@@ -42,7 +42,7 @@ pub struct Scene {
     pub adapt: Option<Adapt>,
 }
 
-/// Adaptive resolution (`src/step/adapt.rs`, docs/design.md §11): after a
+/// Adaptive resolution (`src/adapt/`, docs/design.md §11): after a
 /// step's solve, the elements carrying the largest `share` of its error
 /// indicator (the jump of the dissipation density across their edges) —
 /// on later adapted steps, every element above the level the first one
