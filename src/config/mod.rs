@@ -5,6 +5,7 @@
 //! and validates; errors carry the file, the key, the offending line and a fix.
 
 mod budget;
+mod checks;
 mod error;
 mod validate;
 

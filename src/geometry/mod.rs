@@ -1,5 +1,7 @@
-//! Planar geometry of a [`Shape`]: signed distance, closest point, outward
-//! normal, containment, area and outlines.
+//! Planar shapes and their geometry: signed distance, closest point,
+//! outward normal, containment, area and outlines of a [`Shape`], and the
+//! predicates that validate outlines ([`collinear`], [`crossing_edges`],
+//! [`penetration`], [`intersection_area`] …).
 //!
 //! Used by particle generation (boundary particles, interior depth) and by
 //! contact detection against rigid bodies. Polygons are handled through their
@@ -10,7 +12,38 @@
 //!
 //! Tolerances are relative to [`Shape::size`], the diagonal of the bounding box.
 
-use crate::scene::{Point, Shape};
+use serde::{Deserialize, Serialize};
+
+mod predicates;
+pub use predicates::*;
+
+/// A point `[x, y]`.
+pub type Point = [f64; 2];
+
+/// A planar shape.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(rename_all = "lowercase", deny_unknown_fields)]
+pub enum Shape {
+    /// Axis-aligned rectangle.
+    Rectangle {
+        /// Lower-left corner.
+        min: Point,
+        /// Upper-right corner.
+        max: Point,
+    },
+    /// Simple polygon, counter-clockwise or clockwise.
+    Polygon {
+        /// Vertices in order (≥ 3).
+        points: Vec<Point>,
+    },
+    /// Circle.
+    Circle {
+        /// Centre.
+        center: Point,
+        /// Radius (> 0).
+        radius: f64,
+    },
+}
 
 /// Relative tolerance (× [`Shape::size`]) below which a point counts as lying
 /// on the boundary, or as coinciding with a vertex.

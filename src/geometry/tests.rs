@@ -200,3 +200,49 @@ fn segment_intersection_cases() {
         [1.0, 1.0]
     ));
 }
+
+/// The corners of the axis-aligned box `[x0, x1] × [y0, y1]`, counter-clockwise.
+fn square(x0: f64, y0: f64, x1: f64, y1: f64) -> Vec<Point> {
+    vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]]
+}
+
+#[test]
+fn intersection_area_of_coincident_polygons_is_their_area() {
+    let a = square(-3.0, -3.0, 3.0, 0.0);
+    assert!((intersection_area(&a, &a) - 18.0).abs() < 1e-12);
+    let mut cw = a.clone();
+    cw.reverse();
+    assert!((intersection_area(&a, &cw) - 18.0).abs() < 1e-12);
+    let l = l_shape_cw().vertices();
+    assert!((intersection_area(&l, &l) - 3.0).abs() < 1e-12);
+}
+
+#[test]
+fn intersection_area_of_overlapping_polygons() {
+    let a = square(0.0, 0.0, 2.0, 2.0);
+    let b = square(1.0, 1.0, 3.0, 3.0);
+    assert!((intersection_area(&a, &b) - 1.0).abs() < 1e-12);
+    assert!((intersection_area(&b, &a) - 1.0).abs() < 1e-12);
+    // Contained, sharing the top edge (a layer inside the soil).
+    let soil = square(-3.0, -3.0, 3.0, 0.0);
+    let crust = square(-1.0, -1.0, 1.0, 0.0);
+    assert!((intersection_area(&soil, &crust) - 2.0).abs() < 1e-12);
+    // Non-convex: the L-shape and a square over its notch and one arm.
+    let l = l_shape_cw().vertices();
+    let s = square(0.5, 0.5, 1.5, 1.5);
+    assert!((intersection_area(&l, &s) - 0.75).abs() < 1e-12);
+}
+
+#[test]
+fn intersection_area_of_polygons_sharing_an_edge_or_apart_is_zero() {
+    let soil = square(-3.0, -3.0, 3.0, 0.0);
+    let layer = square(-3.0, 0.0, 3.0, 1.0);
+    assert_eq!(intersection_area(&soil, &layer), 0.0);
+    // Part of an edge, and a corner.
+    let block = square(-1.0, 0.0, 1.0, 1.0);
+    assert_eq!(intersection_area(&soil, &block), 0.0);
+    let corner = square(3.0, 0.0, 4.0, 1.0);
+    assert_eq!(intersection_area(&soil, &corner), 0.0);
+    let apart = square(5.0, 5.0, 6.0, 6.0);
+    assert_eq!(intersection_area(&soil, &apart), 0.0);
+}

@@ -1,6 +1,26 @@
-//! The scene schema (serde).
+//! The scene schema (serde), each type beside the checks of its values.
+//!
+//! Loading, locating keys and the checks that span several sections are
+//! `crate::config`'s; each type here states what its own values may be, as
+//! [`Problems`] keyed by the dotted path of the offending key.
 
 use serde::{Deserialize, Serialize};
+
+mod adapt;
+mod body;
+mod material;
+mod problems;
+mod report;
+mod rigid;
+
+pub use crate::geometry::{Point, Shape};
+pub use adapt::Adapt;
+pub use body::{Body, Refinement, MAX_POLYGON_POINTS};
+pub use material::{Material, Model, NonAssociated};
+pub(crate) use problems::{non_negative, num, positive};
+pub use problems::{Problem, Problems};
+pub use report::Report;
+pub use rigid::{Interface, MotionKind, RigidBody, RIGID_SIZE_RATIO};
 
 /// A whole scene file.
 #[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
@@ -40,67 +60,6 @@ pub struct Scene {
     /// Resolution that follows the mechanism (quasi-static scenes).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub adapt: Option<Adapt>,
-}
-
-/// Adaptive resolution (`src/step/adapt.rs`, docs/design.md §11): after a
-/// step's solve, the elements carrying the largest `share` of its error
-/// indicator (the jump of the dissipation density across their edges) —
-/// on later adapted steps, every element above the level the first one
-/// cut at — get a particle at the midpoint of each edge longer than
-/// `2·h_min`, interior particles of quiet, over-resolved zones are removed,
-/// and the step is solved again, until the objective changes by less than
-/// `tolerance`, `cycles` re-solves are done, or `max_particles` is reached.
-#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct Adapt {
-    /// Finest spacing the refinement may reach (> 0).
-    pub h_min: f64,
-    /// Share of the step's error indicator whose elements are refined
-    /// (Dörfler marking), in (0, 1] (default 0.3).
-    #[serde(default = "default_share")]
-    pub share: f64,
-    /// Most re-solves per adapted step (default 6).
-    #[serde(default = "default_cycles")]
-    pub cycles: u32,
-    /// Relative change of the objective below which a step's cycles stop
-    /// (default 1e-3).
-    #[serde(default = "default_adapt_tolerance")]
-    pub tolerance: f64,
-    /// Adapt every `every` steps (default 1: every step).
-    #[serde(default = "default_every")]
-    pub every: usize,
-    /// Most particles of the run (default 100,000).
-    #[serde(default = "default_max_particles")]
-    pub max_particles: usize,
-    /// Run `[adapt]` in a dynamic scene, which is not validated (default
-    /// false: a dynamic scene with `[adapt]` is refused). Its mechanics
-    /// hold — every body's momentum is kept across a change of cloud, the
-    /// area too, and the run is the same for any number of parts — but the
-    /// adaptive column (h = 0.01 refined to 0.005) runs out 0.93·L0 with
-    /// its 95 % front at 0.62 at Δt = 2 ms (0.80 and 0.53 at 1 ms), against
-    /// 0.89 and 0.55 (0.82 and 0.51) on the uniform h = 0.005 cloud.
-    #[serde(default)]
-    pub experimental: bool,
-}
-
-fn default_share() -> f64 {
-    0.3
-}
-
-fn default_cycles() -> u32 {
-    6
-}
-
-fn default_adapt_tolerance() -> f64 {
-    1e-3
-}
-
-fn default_every() -> usize {
-    1
-}
-
-fn default_max_particles() -> usize {
-    100_000
 }
 
 /// Memory and disk a run may plan to use; a scene needing more is refused
@@ -144,12 +103,12 @@ pub struct TimeSettings {
     pub steps: usize,
     /// A particle may move at most this fraction of its spacing in one step;
     /// a step that would move one farther is retried with a smaller Δt
-    /// (default 0.5).
-    #[serde(default = "default_max_crossing")]
+    /// (default [`Self::MAX_CROSSING`]).
+    #[serde(default = "TimeSettings::max_crossing")]
     pub max_crossing: f64,
     /// How many times a step is retried with Δt/2 after a solver failure or
-    /// a too-large move (default 4).
-    #[serde(default = "default_max_retries")]
+    /// a too-large move (default [`Self::MAX_RETRIES`]).
+    #[serde(default = "TimeSettings::max_retries")]
     pub max_retries: u32,
     /// Run to rest: end the run early, once the kinetic energy has stayed
     /// below this fraction of the largest kinetic energy seen so far (so
@@ -160,22 +119,32 @@ pub struct TimeSettings {
     #[serde(default)]
     pub stop_at_rest: Option<f64>,
     /// Steps in a row the kinetic energy must stay below `stop_at_rest`
-    /// for the run to count as at rest (default 10): one quiet step is not
-    /// rest — a step can stall a flow that moves again the next.
-    #[serde(default = "default_rest_window")]
+    /// for the run to count as at rest (default [`Self::REST_WINDOW`]): one
+    /// quiet step is not rest — a step can stall a flow that moves again
+    /// the next.
+    #[serde(default = "TimeSettings::rest_window")]
     pub rest_window: usize,
 }
 
-fn default_rest_window() -> usize {
-    10
-}
+impl TimeSettings {
+    /// Default `max_crossing`.
+    pub const MAX_CROSSING: f64 = 0.5;
+    /// Default `max_retries`.
+    pub const MAX_RETRIES: u32 = 4;
+    /// Default `rest_window`.
+    pub const REST_WINDOW: usize = 10;
 
-fn default_max_crossing() -> f64 {
-    0.5
-}
+    fn max_crossing() -> f64 {
+        Self::MAX_CROSSING
+    }
 
-fn default_max_retries() -> u32 {
-    4
+    fn max_retries() -> u32 {
+        Self::MAX_RETRIES
+    }
+
+    fn rest_window() -> usize {
+        Self::REST_WINDOW
+    }
 }
 
 /// Velocity element.
@@ -316,6 +285,9 @@ pub const QUASI_STATIC_TOLERANCE: f64 = 1e-6;
 pub const DYNAMIC_TOLERANCE: f64 = 1e-8;
 
 impl SolverSettings {
+    /// Most interior-point iterations a step may take.
+    pub const MAX_ITER: u32 = 10_000;
+
     /// The tolerance of a step in `mode`: `tolerance`, or
     /// [`QUASI_STATIC_TOLERANCE`] / [`DYNAMIC_TOLERANCE`].
     pub fn tolerance(&self, mode: Mode) -> f64 {
@@ -359,214 +331,210 @@ impl Default for OutputSettings {
     }
 }
 
-/// Yield criterion.
-#[derive(Debug, Clone, Copy, Deserialize, Serialize, PartialEq, Eq)]
-#[serde(rename_all = "kebab-case")]
-pub enum Model {
-    /// Tresca (φ = 0), cohesion = undrained strength.
-    Tresca,
-    /// Plane-strain Mohr–Coulomb.
-    MohrCoulomb,
-    /// Drucker–Prager matched to plane-strain Mohr–Coulomb.
-    DruckerPrager,
+impl Scene {
+    /// Sets each body's [`Body::material_index`] to the index of the
+    /// material it names (`usize::MAX` where none has that name).
+    pub fn resolve_materials(&mut self) {
+        for b in &mut self.bodies {
+            b.material_index = self
+                .materials
+                .iter()
+                .position(|m| m.name == b.material)
+                .unwrap_or(usize::MAX);
+        }
+    }
+
+    /// The problems of the global settings: gravity, time, mesh, solver,
+    /// `[adapt]` (against `most` particles, what fits in the memory budget
+    /// `memory`), limits and output.
+    pub(crate) fn check_settings(&self, p: &mut Problems, most: f64, memory: &str) {
+        let g = self.gravity;
+        p.require(
+            g.iter().all(|x| x.is_finite()),
+            "gravity",
+            || format!("gravity must be finite, got {g:?}"),
+            "use finite numbers, e.g. gravity = [0.0, -9.81]",
+        );
+        self.time.check(self.mode, p);
+        self.mesh.check(p);
+        self.solver.check(self.mode, p);
+        if let Some(a) = &self.adapt {
+            a.check(self, most, memory, p);
+        }
+        self.limits.check(p);
+        self.output.check(p);
+    }
 }
 
-/// A material.
-#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct Material {
-    /// Name referenced by bodies.
-    pub name: String,
-    /// Yield criterion.
-    pub model: Model,
-    /// Cohesion c in Pa (≥ 0).
-    pub cohesion: f64,
-    /// Friction angle φ in degrees (0 ≤ φ < 90; must be 0 for Tresca).
-    #[serde(default)]
-    pub friction_angle: f64,
-    /// Dilation angle ψ in degrees (0 ≤ ψ ≤ φ); defaults to φ (associated flow).
-    #[serde(default)]
-    pub dilation_angle: Option<f64>,
-    /// How a dilation angle ψ < φ is handled.
-    #[serde(default)]
-    pub nonassociated: NonAssociated,
-    /// Plastic shear strain γ_c over which the dilation angle falls
-    /// linearly from ψ to 0 (the critical state): ψ(γp) = ψ·max(0, 1 − γp/γ_c),
-    /// γp the particle's accumulated plastic shear strain. Pressure
-    /// iteration only; without it ψ stays constant.
-    #[serde(default)]
-    pub dilatancy_strain: Option<f64>,
-    /// Density ρ in kg/m³ (≥ 0; > 0 in dynamic mode).
-    #[serde(default)]
-    pub density: f64,
+impl TimeSettings {
+    /// Δt, steps, running to rest and the retries of a step in `mode`.
+    fn check(&self, mode: Mode, p: &mut Problems) {
+        let dt = self.dt;
+        p.require(
+            positive(dt),
+            "time.dt",
+            || format!("the time step Δt must be > 0, got {dt:?}"),
+            "use a time step dt > 0, e.g. dt = 0.01",
+        );
+        p.require(
+            self.steps >= 1,
+            "time.steps",
+            || "the number of steps must be ≥ 1, got 0".into(),
+            "use steps ≥ 1",
+        );
+        if let Some(r) = self.stop_at_rest {
+            p.require(
+                r.is_finite() && r > 0.0 && r < 1.0,
+                "time.stop_at_rest",
+                || {
+                    format!(
+                        "stop_at_rest is a fraction of the peak kinetic energy in (0, 1), got {r:?}"
+                    )
+                },
+                "use e.g. stop_at_rest = 1e-6 (a rigid-plastic deposit at rest has no kinetic energy), or remove the key to run all steps",
+            );
+            p.require(
+                mode == Mode::Dynamic,
+                "time.stop_at_rest",
+                || "stop_at_rest needs inertia, but the scene is quasi-static".into(),
+                "set mode = \"dynamic\", or remove stop_at_rest",
+            );
+        }
+        let w = self.rest_window;
+        p.require(
+            (1..=1_000_000).contains(&w),
+            "time.rest_window",
+            || format!("rest_window must be in 1 … 1000000 steps, got {w}"),
+            format!("use rest_window = {} (the default)", Self::REST_WINDOW),
+        );
+        let mc = self.max_crossing;
+        p.require(
+            positive(mc) && mc <= 2.0,
+            "time.max_crossing",
+            || format!("max_crossing must be in (0, 2] (× spacing), got {mc:?}"),
+            format!("use max_crossing = {} (the default)", Self::MAX_CROSSING),
+        );
+        p.require(
+            self.max_retries <= 20,
+            "time.max_retries",
+            || format!("max_retries must be ≤ 20, got {}", self.max_retries),
+            format!("use max_retries = {} (the default)", Self::MAX_RETRIES),
+        );
+    }
 }
 
-/// Treatment of non-associated flow (ψ < φ).
-#[derive(Debug, Clone, Copy, Deserialize, Serialize, PartialEq, Eq, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum NonAssociated {
-    /// Davis's reduction: associated flow with reduced (c*, φ*).
-    #[default]
-    Davis,
-    /// Flow by the Mohr–Coulomb cone of angle ψ through each stress point's
-    /// yield point at `p`, the mean stress of the previous iterate
-    /// (Krabbenhoft et al.): strength `k = c·cosφ − p·sinφ`, and for ψ = 0
-    /// incompressible flow (a Tresca problem of strength `k`). Each step is
-    /// re-solved with the updated pressure until it changes by < 1 %.
-    PressureIteration,
+impl MeshSettings {
+    /// Alpha, its memory and the jitter.
+    fn check(&self, p: &mut Problems) {
+        let default = Self::default();
+        let a = self.alpha;
+        p.require(
+            a.is_finite() && a > 1.0 && a < 3.0,
+            "mesh.alpha",
+            || format!("the alpha-shape parameter α must be in (1, 3), got {a:?}"),
+            format!(
+                "use alpha between 1.2 and 1.4 ({} is the default)",
+                default.alpha
+            ),
+        );
+        if let Some(k) = self.alpha_keep {
+            p.require(
+                k.is_finite() && k >= a && k < 3.0,
+                "mesh.alpha_keep",
+                || format!("alpha_keep must be in [alpha, 3) = [{a:?}, 3), got {k:?}"),
+                "use alpha_keep between alpha and 2·alpha, or leave it out (no mesh memory)",
+            );
+        }
+        let j = self.jitter;
+        p.require(
+            non_negative(j) && j <= 1e-2,
+            "mesh.jitter",
+            || format!("the jitter must be in [0, 0.01] (× spacing), got {j:?}"),
+            format!(
+                "use a tiny jitter such as {:e} (the default)",
+                default.jitter
+            ),
+        );
+    }
 }
 
-/// A point `[x, y]`.
-pub type Point = [f64; 2];
-
-/// A planar shape.
-#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
-#[serde(rename_all = "lowercase", deny_unknown_fields)]
-pub enum Shape {
-    /// Axis-aligned rectangle.
-    Rectangle {
-        /// Lower-left corner.
-        min: Point,
-        /// Upper-right corner.
-        max: Point,
-    },
-    /// Simple polygon, counter-clockwise or clockwise.
-    Polygon {
-        /// Vertices in order (≥ 3).
-        points: Vec<Point>,
-    },
-    /// Circle.
-    Circle {
-        /// Centre.
-        center: Point,
-        /// Radius (> 0).
-        radius: f64,
-    },
+impl SolverSettings {
+    /// The tolerance of a step in `mode`, the threads and the iteration limit.
+    fn check(&self, mode: Mode, p: &mut Problems) {
+        let default = Self::default();
+        let tol = self.tolerance(mode);
+        p.require(
+            positive(tol) && tol <= 1e-2,
+            "solver.tolerance",
+            || format!("the solver tolerance must be in (0, 1e-2], got {tol:?}"),
+            format!(
+                "use a tolerance such as {:e} (the default)",
+                default.tolerance(mode)
+            ),
+        );
+        let threads = self.threads;
+        p.require(
+            (1..=1024).contains(&threads),
+            "solver.threads",
+            || format!("the solver's thread count must be in 1 … 1024, got {threads}"),
+            format!(
+                "use threads = {} (the default), or the number of cores rank 0 may use",
+                default.threads
+            ),
+        );
+        let it = self.max_iter;
+        p.require(
+            (1..=Self::MAX_ITER).contains(&it),
+            "solver.max_iter",
+            || {
+                format!(
+                    "the iteration limit must be in 1 … {}, got {it}",
+                    Self::MAX_ITER
+                )
+            },
+            format!(
+                "use max_iter = {} (the default; a step takes 15–40 iterations)",
+                default.max_iter
+            ),
+        );
+    }
 }
 
-/// A zone where particles are finer.
-#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct Refinement {
-    /// Centre of the zone.
-    pub center: Point,
-    /// Radius within which the fine spacing applies.
-    #[serde(default)]
-    pub radius: f64,
-    /// Particle spacing inside the zone (> 0, < the body's spacing).
-    pub spacing: f64,
-    /// Growth of the spacing per unit distance outside the zone (> 0).
-    #[serde(default = "default_grading")]
-    pub grading: f64,
+impl Limits {
+    /// Each limit given is a positive number of GiB.
+    fn check(&self, p: &mut Problems) {
+        for (key, v) in [
+            ("limits.memory_gib", self.memory_gib),
+            ("limits.disk_gib", self.disk_gib),
+        ] {
+            if let Some(g) = v {
+                p.require(
+                    positive(g),
+                    key,
+                    || format!("a limit must be > 0 and finite (GiB), got {g:?}"),
+                    "give the GiB the run may use, e.g. 8.0, or remove the key to use the machine's",
+                );
+            }
+        }
+    }
+
+    /// Whether every limit given is a positive number of GiB.
+    pub(crate) fn are_valid(&self) -> bool {
+        [self.memory_gib, self.disk_gib]
+            .into_iter()
+            .flatten()
+            .all(positive)
+    }
 }
 
-fn default_grading() -> f64 {
-    0.5
-}
-
-/// A deformable body filled with particles on a triangular lattice.
-#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct Body {
-    /// Name.
-    pub name: String,
-    /// Material name.
-    pub material: String,
-    /// Shape (rectangle or polygon).
-    pub shape: Shape,
-    /// Base particle spacing h (> 0).
-    pub spacing: f64,
-    /// Initial velocity.
-    #[serde(default)]
-    pub velocity: [f64; 2],
-    /// Zones of finer spacing.
-    #[serde(default)]
-    pub refine: Vec<Refinement>,
-}
-
-/// Soil–body interface.
-#[derive(Debug, Clone, Copy, Deserialize, Serialize, PartialEq)]
-#[serde(rename_all = "lowercase", deny_unknown_fields)]
-pub enum Interface {
-    /// Frictionless: normal non-penetration only.
-    Smooth,
-    /// Fully rough: tangential velocity tied while in contact.
-    Rough,
-    /// Coulomb friction with coefficient μ.
-    Friction(f64),
-    /// Adhesive (Tresca) interface: `|p_t| ≤ a·c` per unit length, a the fraction.
-    Adhesion(f64),
-}
-
-/// A rigid body.
-#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct RigidBody {
-    /// Name.
-    pub name: String,
-    /// Shape.
-    pub shape: Shape,
-    /// Prescribed velocity (zero for a fixed wall); for a free body, its
-    /// initial velocity.
-    #[serde(default)]
-    pub velocity: [f64; 2],
-    /// Prescribed velocity against time, rows `[t, vx, vy]` with strictly
-    /// increasing `t`: piecewise linear, held at the first row's velocity
-    /// before it and at the last row's after it. Replaces `velocity`.
-    #[serde(default)]
-    pub velocity_table: Option<Vec<[f64; 3]>>,
-    /// Prescribed (default) or free motion.
-    #[serde(default)]
-    pub motion: MotionKind,
-    /// Mass per unit thickness of a free body, kg/m (> 0).
-    #[serde(default)]
-    pub mass: Option<f64>,
-    /// Rotational inertia per unit thickness of a free body about its
-    /// centroid, kg·m (> 0); default: that of the shape with uniform density.
-    #[serde(default)]
-    pub inertia: Option<f64>,
-    /// Applied force on a free body, N/m (in addition to its weight).
-    #[serde(default)]
-    pub force: [f64; 2],
-    /// Applied moment on a free body about its centroid, N·m/m
-    /// (counter-clockwise positive).
-    #[serde(default)]
-    pub moment: f64,
-    /// Initial angular velocity of a free body, rad/s (counter-clockwise).
-    #[serde(default)]
-    pub angular_velocity: f64,
-    /// Interface with the soil.
-    pub interface: Interface,
-}
-
-/// How a rigid body moves.
-#[derive(Debug, Clone, Copy, Deserialize, Serialize, PartialEq, Eq, Default)]
-#[serde(rename_all = "lowercase")]
-pub enum MotionKind {
-    /// Its velocity is given (`velocity` or `velocity_table`).
-    #[default]
-    Prescribed,
-    /// It moves under its weight, the applied force and the soil's reaction
-    /// (dynamic mode only): its velocity and angular velocity are unknowns
-    /// of each step's program.
-    Free,
-}
-
-/// Headline numbers to report in summary.json.
-#[derive(Debug, Clone, Deserialize, Serialize, PartialEq, Default)]
-#[serde(deny_unknown_fields)]
-pub struct Report {
-    /// Rigid body whose force gives `bearing_capacity_factor = F/(c·B)`, with
-    /// B its width across the direction of motion and c the cohesion of the
-    /// soil it touches.
-    pub bearing_capacity: Option<String>,
-    /// Rigid body whose resistance against penetration depth is reported
-    /// (first-contact, final and deep-mean `F/(c·B)`, B the width across the
-    /// motion, c the soil's cohesion).
-    #[serde(default)]
-    pub penetration: Option<String>,
-    /// Deformable body whose runout and final height are reported as a
-    /// granular column collapse: runout measured from the column's initial
-    /// left side (the wall), height from its initial base (the floor).
-    pub granular_column: Option<String>,
+impl OutputSettings {
+    /// The cadence of the output.
+    fn check(&self, p: &mut Problems) {
+        p.require(
+            self.every >= 1,
+            "output.every",
+            || "output.every must be ≥ 1, got 0".into(),
+            "use every = 1 to write every step, or set vtk = false",
+        );
+    }
 }

@@ -91,13 +91,9 @@ impl<'a> Context<'a> {
     }
 }
 
-/// The material of a body (names are checked by validation).
+/// The material of a body (resolved when the scene is parsed).
 pub fn material_of<'a>(scene: &'a Scene, body: &crate::config::Body) -> &'a Material {
-    scene
-        .materials
-        .iter()
-        .find(|m| m.name == body.material)
-        .expect("validated material name")
+    &scene.materials[body.material_index]
 }
 
 /// A solved step, before the update.

@@ -99,6 +99,7 @@ const BAD: &[(&str, &str)] = &[
     ("memory_limit_negative", "limits.memory_gib"),
     ("quasi_static_unsupported", "bodies[0].shape"),
     ("bodies_overlapping", "bodies[1].shape"),
+    ("bodies_coincident", "bodies[1].shape"),
     ("cohesion_tiny_negative", "materials[0].cohesion"),
     ("cohesion_overflow", "materials[0].cohesion"),
     ("interface_two_keys", "rigid_bodies[0].interface"),
