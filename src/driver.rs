@@ -13,12 +13,12 @@ mod recorder;
 pub use checkpoint::{refusal, scene_digest, Checkpoint, CHECKPOINT_FORMAT};
 
 use crate::adapt;
-use crate::config::Scene;
 use crate::error::Error;
 use crate::output::write_json_atomic;
 use crate::parallel::{self, Comm};
 use crate::record::AdaptRecord;
 use crate::report::{self, Accumulated, ColumnReport, RunRecords, Summary};
+use crate::scene::Scene;
 use crate::state::State;
 use crate::step::{self, Context, Timings};
 use recorder::Recorder;

@@ -4,9 +4,9 @@
 // Errors are the cold path (see the library crate).
 
 use clap::{Parser, Subcommand};
-use pfem::config::Scene;
 use pfem::driver::{self, RunOptions};
 use pfem::parallel::{Comm, Serial};
+use pfem::scene::Scene;
 use pfem::state::State;
 use pfem::step::{self, Context};
 use std::path::PathBuf;
@@ -70,7 +70,7 @@ struct LimitFlags {
 impl LimitFlags {
     /// The flags as scene limits; a value that is not > 0 and finite is
     /// refused naming the flag.
-    fn limits(&self, path: &std::path::Path) -> Result<pfem::config::Limits, pfem::Error> {
+    fn limits(&self, path: &std::path::Path) -> Result<pfem::scene::Limits, pfem::Error> {
         for (flag, v) in [
             ("--memory-gib", self.memory_gib),
             ("--disk-gib", self.disk_gib),
@@ -86,7 +86,7 @@ impl LimitFlags {
                 }
             }
         }
-        Ok(pfem::config::Limits {
+        Ok(pfem::scene::Limits {
             memory_gib: self.memory_gib,
             disk_gib: self.disk_gib,
         })

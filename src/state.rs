@@ -4,10 +4,10 @@
 //! Everything a later step, the output or a checkpoint reads lives here;
 //! the modules that read it (`step`, `report`, `output`) sit above it.
 
-use crate::config::Scene;
 use crate::mesh::ParticleLookup;
 use crate::particles::{fill_bodies, Particles};
 use crate::rigid::Rigid;
+use crate::scene::Scene;
 
 /// The evolving state: particles and rigid bodies.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]

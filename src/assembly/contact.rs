@@ -5,8 +5,8 @@
 //! [`crate::rigid::detect`].
 
 use super::{ColKey, ColTerm, PartAssembly, RowKey, Source};
-use crate::config::Interface;
 use crate::rigid::{body_loads, BodyStep, Contact, Motion, Rigid};
+use crate::scene::Interface;
 use pfem_kernels::{contact_force, contact_rows, ContactCone, ContactRows, D2};
 
 /// The contact law of an interface at one contact; `touching`: whether the

@@ -5,8 +5,8 @@
 //! element (or the 3-D tetrahedra) is a new implementation, not new
 //! branches in the loops.
 
-use crate::config::ElementKind;
 use crate::mesh::ElemKey;
+use crate::scene::ElementKind;
 use pfem_kernels::{linear_stress_operators, Tri3, Tri6, TRI6_HRZ_FRACTIONS};
 
 /// Length of the operator buffer: up to 3 stress points × 3 strain-rate
@@ -108,8 +108,8 @@ pub fn stress_points(kind: ElementKind) -> usize {
 macro_rules! with_element {
     ($kind:expr, $f:ident($($args:expr),* $(,)?)) => {
         match $kind {
-            $crate::config::ElementKind::T6 => $f::<$crate::assembly::T6>($($args),*),
-            $crate::config::ElementKind::T3 => $f::<$crate::assembly::T3>($($args),*),
+            $crate::scene::ElementKind::T6 => $f::<$crate::assembly::T6>($($args),*),
+            $crate::scene::ElementKind::T3 => $f::<$crate::assembly::T3>($($args),*),
         }
     };
 }

@@ -1,6 +1,6 @@
 //! Materials as the assembly sees them: a dissipation form and a density.
 
-use crate::config::{Material, Model, NonAssociated};
+use crate::scene::{Material, Model, NonAssociated};
 use pfem_kernels::{DissipationForm, DruckerPrager, MohrCoulomb, TrescaCutoff, YieldCone, D2};
 use std::borrow::Cow;
 

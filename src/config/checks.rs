@@ -5,9 +5,9 @@
 
 use super::budget::{gib, Source, MIN_SCAN, SCAN_PER_PARTICLE};
 use super::validate::Checker;
-use super::{num, Body, Mode, MotionKind, RigidBody, Scene};
 use crate::geometry::{intersection_area, penetration, perimeter};
 use crate::particles::{has_interior_particles, is_fillable, min_spacing, scan_estimate};
+use crate::scene::{num, Body, ElementKind, Mode, MotionKind, RigidBody, Scene};
 use std::collections::HashMap;
 
 /// A spacing must be at least this fraction of the body's largest
@@ -118,7 +118,7 @@ impl Checker<'_> {
     /// A fillable body must be resolvable by its coordinates, scan a
     /// bounded lattice, fit in memory and yield interior particles — in
     /// that order, so that nothing unbounded runs before the bounds.
-    pub(super) fn body_size(&mut self, at: &str, b: &Body, element: super::ElementKind) {
+    pub(super) fn body_size(&mut self, at: &str, b: &Body, element: ElementKind) {
         let (lo, hi) = b.shape.bbox();
         let (w, t) = (hi[0] - lo[0], hi[1] - lo[1]);
         let reach = lo.iter().chain(&hi).fold(0.0f64, |m, x| m.max(x.abs()));

@@ -9,8 +9,9 @@
 
 use super::budget::{gib, Budget};
 use super::error::{from_toml_error, KeyIndex};
-use super::{Limits, Problems, Scene, SceneError};
+use super::SceneError;
 use crate::particles::is_fillable;
+use crate::scene::{Limits, Problems, Scene};
 use std::path::Path;
 
 impl Scene {

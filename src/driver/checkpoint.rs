@@ -3,9 +3,9 @@
 //! checkpoint that cannot continue a run — before any file of the run is
 //! touched.
 
-use crate::config::Scene;
 use crate::error::{CheckpointError, Error, Refusal};
 use crate::report::Accumulated;
+use crate::scene::Scene;
 use crate::state::State;
 use std::path::Path;
 

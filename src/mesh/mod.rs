@@ -5,7 +5,7 @@
 //! vertex ids, at the edge midpoint and with the mean velocity of the edge's
 //! ends. Nothing is numbered until the gathered program sorts the keys.
 
-use crate::config::ElementKind;
+use crate::scene::ElementKind;
 
 /// Key of a mesh node: `(id, id)` for a vertex (particle), `(a, b)` with
 /// `a < b` for the midside node of edge `ab`.

@@ -1,7 +1,7 @@
 //! Tests of the initial fill.
 
 use super::*;
-use crate::config::Scene;
+use crate::scene::Scene;
 use std::path::Path;
 
 /// The small footing scene of `tests/scenes/footing_small.toml`.
@@ -180,7 +180,7 @@ fn levels_follow_the_spacing() {
 /// The footing's body on a finer cloud (h = 0.1), filled at random.
 fn poisson(seed: u64) -> Scene {
     let mut s = scene(&FOOTING.replace("spacing = 0.25\n", "spacing = 0.1\n"));
-    s.mesh.fill = crate::config::Fill::Poisson;
+    s.mesh.fill = crate::scene::Fill::Poisson;
     s.mesh.seed = seed;
     s
 }
@@ -189,7 +189,7 @@ fn poisson(seed: u64) -> Scene {
 fn poisson_fill_has_the_lattice_density() {
     let lattice = {
         let mut s = poisson(0);
-        s.mesh.fill = crate::config::Fill::Lattice;
+        s.mesh.fill = crate::scene::Fill::Lattice;
         fill_bodies(&s)
     };
     let counts: Vec<usize> = (0..4)

@@ -2,8 +2,8 @@
 //! deposit slope and failure plane, against Lube's laws and the static
 //! bounds on a deposit at rest.
 
-use crate::config::Scene;
 use crate::particles::fill_bodies;
+use crate::scene::Scene;
 use crate::state::State;
 use crate::step::{material_of, StepResult};
 
@@ -242,8 +242,8 @@ pub fn deposit_slope(points: &[[f64; 2]], h: f64) -> Option<f64> {
 /// the ψ-cone), so any slope up to φ has a statically admissible stress
 /// field. `None` for cohesive materials (a cohesive slope stands steeper up
 /// to a height) and for φ = 0.
-pub fn repose_friction(m: &crate::config::Material) -> Option<f64> {
-    use crate::config::{Model, NonAssociated};
+pub fn repose_friction(m: &crate::scene::Material) -> Option<f64> {
+    use crate::scene::{Model, NonAssociated};
     let phi = m.friction_angle.to_radians();
     if m.cohesion > 0.0 || phi <= 0.0 || m.model == Model::Tresca {
         return None;
@@ -385,7 +385,7 @@ mod tests {
     /// cohesive material has no repose angle.
     #[test]
     fn repose_friction_is_the_yield_cones_angle() {
-        use crate::config::{Material, Model, NonAssociated};
+        use crate::scene::{Material, Model, NonAssociated};
         let m = |c: f64, psi: Option<f64>, na: NonAssociated| Material {
             name: "bars".into(),
             model: Model::MohrCoulomb,

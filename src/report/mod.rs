@@ -15,7 +15,7 @@ pub use energy::*;
 pub use penetration::*;
 pub use summary::*;
 
-use crate::config::Scene;
+use crate::scene::Scene;
 use crate::state::State;
 use crate::step::material_of;
 

@@ -1,8 +1,8 @@
 //! Penetration: every moving rigid body's force–displacement curve and the
 //! headline factors of the body a scene reports on.
 
-use crate::config::Scene;
 use crate::record::StepRecord;
+use crate::scene::Scene;
 use crate::state::State;
 use crate::step::material_of;
 
@@ -92,7 +92,7 @@ pub fn penetration_curves(
         .unwrap_or([0.0, -1.0]);
         let t = [-direction[1], direction[0]];
         let width = match &def.shape {
-            crate::config::Shape::Circle { radius, .. } => 2.0 * radius,
+            crate::scene::Shape::Circle { radius, .. } => 2.0 * radius,
             s => {
                 let p: Vec<f64> = s
                     .vertices()

@@ -6,8 +6,8 @@ use super::{
     bearing_capacity, body_summary, energy_totals, penetration_summary, BodySummary, ColumnReport,
     ColumnSummary, EnergyTotals, PenetrationCurve, PenetrationSummary,
 };
-use crate::config::{ElementKind, Mode, Scene};
 use crate::record::{AdaptRecord, SeriesEntry, StepRecord};
+use crate::scene::{ElementKind, Mode, Scene};
 use crate::state::State;
 
 /// Figures carried from step to step (and through checkpoints) for the

@@ -11,8 +11,8 @@
 //! footing's corner node behaves like the nodes under the footing.
 
 use super::Rigid;
-use crate::config::{Interface, Shape};
 use crate::mesh::NodeKey;
+use crate::scene::{Interface, Shape};
 
 /// A soil boundary node as contact detection sees it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -241,7 +241,7 @@ pub const TOUCHING: f64 = 0.01;
 #[cfg(test)]
 mod candidate_tests {
     use super::*;
-    use crate::config::RigidBody;
+    use crate::scene::RigidBody;
 
     fn body(text: &str) -> Rigid {
         let b: RigidBody = toml::from_str(text).expect("rigid body");

@@ -13,7 +13,7 @@ pub use contact::*;
 pub use loads::*;
 pub use motion::*;
 
-use crate::config::{Interface, RigidBody, Shape};
+use crate::scene::{Interface, RigidBody, Shape};
 /// A rigid body during a run.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Rigid {
@@ -54,7 +54,7 @@ impl Rigid {
             displacement: [0.0, 0.0],
             motion: Motion::of(b, gravity),
             reference: b.shape.centroid(),
-            omega: if b.motion == crate::config::MotionKind::Free {
+            omega: if b.motion == crate::scene::MotionKind::Free {
                 b.angular_velocity
             } else {
                 0.0

@@ -2,7 +2,7 @@
 //! against time) or free motion under its weight, an applied load and the
 //! soil's reaction.
 
-use crate::config::{MotionKind, RigidBody};
+use crate::scene::{MotionKind, RigidBody};
 
 /// The motion of a rigid body during a run.
 #[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
@@ -98,7 +98,7 @@ mod tests {
 
     #[test]
     fn shape_inertia_centroid_and_rotation() {
-        use crate::config::Shape;
+        use crate::scene::Shape;
         let r = Shape::Rectangle {
             min: [1.0, 2.0],
             max: [3.0, 3.0],
@@ -131,7 +131,7 @@ mod tests {
     /// still during the pause); a free body always counts as still.
     #[test]
     fn still_from_means_no_more_prescribed_motion() {
-        use crate::config::{Interface, MotionKind, RigidBody, Shape};
+        use crate::scene::{Interface, MotionKind, RigidBody, Shape};
         let body = |velocity: [f64; 2], table: Option<Vec<[f64; 3]>>, motion| RigidBody {
             name: "gate".into(),
             shape: Shape::Rectangle {
@@ -164,7 +164,7 @@ mod tests {
 
     #[test]
     fn free_body_advances_and_rotates_about_its_centroid() {
-        use crate::config::{Interface, MotionKind, RigidBody, Shape};
+        use crate::scene::{Interface, MotionKind, RigidBody, Shape};
         let b = RigidBody {
             name: "box".into(),
             shape: Shape::Rectangle {

@@ -1,8 +1,8 @@
 //! Clarabel: settings, the call, and every `SolverStatus` mapped to an
 //! outcome or a typed error.
 
-use crate::config::{LinearSolver, Mode, SolverSettings};
 use crate::program::ConicProgram;
+use crate::scene::{LinearSolver, Mode, SolverSettings};
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
 };

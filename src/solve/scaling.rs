@@ -23,8 +23,8 @@
 //! program is the same numbers in any units.
 
 use crate::assembly::ColKey;
-use crate::config::{MotionKind, Scene};
 use crate::program::ConicProgram;
+use crate::scene::{MotionKind, Scene};
 use clarabel::algebra::CscMatrix;
 
 /// Reference quantities of a scene: the units the program is made

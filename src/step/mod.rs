@@ -36,9 +36,9 @@ pub use timing::{Phase, Timer, Timings};
 pub use update::update;
 
 use crate::assembly::MaterialForm;
-use crate::config::{Material, Scene};
 use crate::error::Error;
 use crate::parallel::Comm;
+use crate::scene::{Material, Scene};
 use crate::solve::Units;
 use crate::state::State;
 
@@ -96,7 +96,7 @@ impl<'a> Context<'a> {
 }
 
 /// The material of a body (resolved when the scene is parsed).
-pub fn material_of<'a>(scene: &'a Scene, body: &crate::config::Body) -> &'a Material {
+pub fn material_of<'a>(scene: &'a Scene, body: &crate::scene::Body) -> &'a Material {
     &scene.materials[body.material_index]
 }
 

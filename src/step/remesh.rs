@@ -4,13 +4,13 @@
 //! it runs once per step, before any retry or pressure pass.
 
 use super::Context;
-use crate::config::ElementKind;
 use crate::mesh::{self, Element, NodeKey};
 use crate::parallel;
 use crate::particles::Particles;
 use crate::partition::{build_parts_in, PartCloud};
 use crate::remesh::{boundary_edges, mesh_part_with_memory};
 use crate::rigid::BoundaryNode;
+use crate::scene::ElementKind;
 use crate::state::State;
 use rayon::prelude::*;
 use std::collections::HashMap;

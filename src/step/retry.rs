@@ -21,8 +21,8 @@ use super::remesh::Mesh;
 use super::solve::{Reuse, Unsolved};
 use super::timing::{Phase, Timer};
 use super::Context;
-use crate::config::Mode;
 use crate::error::Error;
+use crate::scene::Mode;
 use crate::state::State;
 
 /// The accepted attempt of a step: the program and fields of its last

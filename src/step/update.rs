@@ -2,8 +2,8 @@
 //! the solved velocities.
 
 use super::{Context, Solved};
-use crate::config::{Interface, Mode};
 use crate::rigid::Rigid;
+use crate::scene::{Interface, Mode};
 use crate::state::State;
 
 /// Advances particles and rigid bodies by one step with the solved

@@ -7,9 +7,9 @@
 pub mod reference;
 pub mod vtk_pieces;
 
-use pfem::config::Scene;
 use pfem::driver::{run, RunOptions};
 use pfem::report::Summary;
+use pfem::scene::Scene;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 

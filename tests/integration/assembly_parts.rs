@@ -2,7 +2,7 @@
 //! in-process parts is the same bytes as the one from a single part, and so
 //! is the solution (docs/design.md §6).
 
-use pfem::config::Scene;
+use pfem::scene::Scene;
 use pfem::solve::solve;
 use pfem::state::State;
 use pfem::step::{prepare, Assembled, Context, Mesh};

@@ -2,7 +2,9 @@
 //! `tests/bad_scenes/` fails with an error naming its file, its key and the
 //! offending line.
 
-use pfem::config::{Scene, SceneError};
+use pfem::config::SceneError;
+
+use pfem::scene::Scene;
 use std::path::{Path, PathBuf};
 
 /// The `*.toml` files of a directory under the crate root, sorted (empty if absent).

@@ -5,7 +5,7 @@
 //! weight of 520 N.
 
 use crate::common::{fresh_dir, read_history, run_in_process};
-use pfem::config::Scene;
+use pfem::scene::Scene;
 use std::path::Path;
 
 #[test]
@@ -23,7 +23,7 @@ fn smooth_wall_force_is_normal_and_no_force_pair_builds_up() {
     );
     let body = &scene.bodies[0];
     let (lo, hi) = match body.shape {
-        pfem::config::Shape::Rectangle { min, max } => (min, max),
+        pfem::scene::Shape::Rectangle { min, max } => (min, max),
         _ => unreachable!(),
     };
     let weight =

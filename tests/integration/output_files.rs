@@ -241,7 +241,7 @@ fn a_fresh_run_clears_an_earlier_runs_files_only() {
     }
     std::fs::write(dir.join("notes.txt"), "mine").unwrap();
     let mut scene =
-        pfem::config::Scene::load(std::path::Path::new("tests/scenes/footing_small.toml")).unwrap();
+        pfem::scene::Scene::load(std::path::Path::new("tests/scenes/footing_small.toml")).unwrap();
     scene.time.steps = 1;
     scene.output.checkpoint_every = 0;
     scene.output.vtk = false;

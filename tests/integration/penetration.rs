@@ -5,8 +5,8 @@
 
 use crate::common::reference::reference;
 use crate::common::*;
-use pfem::config::{Scene, Shape};
 use pfem::record::StepRecord;
+use pfem::scene::{Scene, Shape};
 use std::path::{Path, PathBuf};
 
 /// Runs `scene` with `--parts parts` into a fresh directory `name`.

@@ -5,7 +5,7 @@
 //! column in one step and `stop_at_rest` read rest after 3 steps with a
 //! normalised runout of 0.05, below what any deposit at rest can have.
 
-use pfem::config::Scene;
+use pfem::scene::Scene;
 use std::path::Path;
 
 #[test]

@@ -4,7 +4,7 @@
 //! N_c = 183 instead of 5.16 and c = 1e9 hit the iteration limit.
 
 use crate::common::{fresh_dir, run_in_process};
-use pfem::config::Scene;
+use pfem::scene::Scene;
 use std::path::Path;
 
 fn rel(a: f64, b: f64) -> f64 {

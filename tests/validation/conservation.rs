@@ -5,8 +5,8 @@
 //! (t ≤ 0.5 s; the kinetic energy peaks near 0.33 s).
 
 use crate::common::{fresh_dir, read_history, run_in_process};
-use pfem::config::Scene;
 use pfem::record::StepRecord;
+use pfem::scene::Scene;
 use std::path::Path;
 
 /// The step records of the collapse scene run to `t = 0.5 s` at its own Δt,

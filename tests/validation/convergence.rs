@@ -45,7 +45,7 @@
 
 use crate::common::reference::reference;
 use crate::common::{fresh_dir, run_in_process};
-use pfem::config::Scene;
+use pfem::scene::Scene;
 use std::path::Path;
 
 const SCENE: &str = "tests/scenes/footing_tresca_uniform.toml";

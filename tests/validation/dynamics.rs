@@ -12,9 +12,9 @@
 //! free fall a body has fallen exactly `g·Δt²·N(N+1)/2 = ½gt²(1 + 1/N)`.
 
 use crate::common::{fresh_dir, read_history, run_in_process};
-use pfem::config::Scene;
 use pfem::record::StepRecord;
 use pfem::report::Summary;
+use pfem::scene::Scene;
 use pfem::state::State;
 use std::path::{Path, PathBuf};
 
@@ -42,7 +42,7 @@ fn g(scene: &Scene) -> f64 {
 /// The Coulomb friction of the sliding block's floor and the block's launch speed.
 fn friction_and_speed(scene: &Scene) -> (f64, f64) {
     let mu = match scene.rigid_bodies[0].interface {
-        pfem::config::Interface::Friction(mu) => mu,
+        pfem::scene::Interface::Friction(mu) => mu,
         other => panic!("floor interface {other:?}"),
     };
     (mu, scene.bodies[0].velocity[0])

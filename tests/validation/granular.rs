@@ -14,8 +14,8 @@
 
 use crate::common::reference::reference;
 use crate::common::{fresh_dir, read_history, run_in_process};
-use pfem::config::Scene;
 use pfem::report::Summary;
+use pfem::scene::Scene;
 use std::path::{Path, PathBuf};
 
 /// Runs `scene` on one part into a fresh directory `name`.
@@ -149,7 +149,7 @@ fn heap_stands_below_the_repose_angle_and_slides_above() {
     let energy = |beta: f64| {
         let mut s = base.clone();
         let h = half * beta.to_radians().tan();
-        s.bodies[0].shape = pfem::config::Shape::Polygon {
+        s.bodies[0].shape = pfem::scene::Shape::Polygon {
             points: vec![[-half, 0.0], [half, 0.0], [0.0, h]],
         };
         s.output.vtk = false;

@@ -7,7 +7,7 @@
 
 use crate::common::reference::reference;
 use crate::common::{fresh_dir, run_in_process};
-use pfem::config::{Interface, Scene};
+use pfem::scene::{Interface, Scene};
 use std::path::Path;
 
 /// Runs the full-flow scene with the pipe's interface set to `interface`

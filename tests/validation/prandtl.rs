@@ -15,8 +15,8 @@
 
 use crate::common::reference::reference;
 use crate::common::{fresh_dir, read_adapt, run_in_process};
-use pfem::config::Scene;
 use pfem::report::Summary;
+use pfem::scene::Scene;
 use std::path::{Path, PathBuf};
 
 /// Runs a footing scene on two in-process parts; its `N_c`, summary and
@@ -100,7 +100,7 @@ fn adaptive_rough_tresca_footing_reads_the_same_factor() {
         .iter_mut()
         .find(|b| b.name == "footing")
         .unwrap();
-    footing.interface = pfem::config::Interface::Rough;
+    footing.interface = pfem::scene::Interface::Rough;
     let (n, _, _) = nc(&scene, "tresca_adaptive_rough");
     let exact = reference().prandtl.n_c;
     let err = (n - exact) / exact;
@@ -144,7 +144,7 @@ fn pressure_iteration_with_psi_equal_phi_is_associated() {
     let (assoc, _, _) = nc(&scene, "mc30_assoc");
     let m = &mut scene.materials[0];
     m.dilation_angle = Some(m.friction_angle);
-    m.nonassociated = pfem::config::NonAssociated::PressureIteration;
+    m.nonassociated = pfem::scene::NonAssociated::PressureIteration;
     let (lagged, _, out) = nc(&scene, "mc30_lagged");
     println!("N_c associated {assoc:.12}, pressure iteration ψ = φ {lagged:.12}");
     assert!(

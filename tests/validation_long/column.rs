@@ -4,7 +4,7 @@
 
 use crate::common::reference::reference;
 use crate::common::{fresh_dir, run_in_process};
-use pfem::config::Scene;
+use pfem::scene::Scene;
 use std::path::Path;
 
 /// configs/column_collapse.toml run to rest (255 particles, h = 0.01,

@@ -2,7 +2,7 @@
 //! the trench it cuts closes over it.
 
 use crate::common::{fresh_dir, run_in_process};
-use pfem::config::Scene;
+use pfem::scene::Scene;
 use std::path::Path;
 
 const PIPE_WEIGHT: &str = "tests/scenes/pipe_weight_small.toml";

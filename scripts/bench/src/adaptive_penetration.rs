@@ -3,8 +3,8 @@
 use crate::common::{create_dir, missing_body, run_timed, runs_dir, write_table};
 use crate::records::History;
 use crate::table::Markdown;
-use pfem::config::Scene;
 use pfem::output::{line_chart, Curve};
+use pfem::scene::Scene;
 use std::path::{Path, PathBuf};
 
 /// Footing penetration: resolution that follows the mechanism against
@@ -232,7 +232,7 @@ fn running_mean(curve: &[(f64, f64)], window: usize) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::{compare, running_mean, shift_beside};
-    use pfem::config::{Scene, Shape};
+    use pfem::scene::{Scene, Shape};
 
     #[test]
     fn a_curve_two_per_cent_above_another_compares_at_two_per_cent() {

@@ -2,9 +2,9 @@
 
 use crate::common::{create_dir, power_law, quiet, run_timed, write_table};
 use crate::table::Markdown;
-use pfem::config::{Scene, Shape};
 use pfem::output::{line_chart, Curve};
 use pfem::report::{lube_height, repose_friction, static_deposit_bounds};
+use pfem::scene::{Scene, Shape};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 

@@ -3,8 +3,8 @@
 use crate::common::{create_dir, quiet, run_timed, runs_dir, write_table};
 use crate::records::History;
 use crate::table::Markdown;
-use pfem::config::Scene;
 use pfem::output::{line_chart, Curve};
+use pfem::scene::Scene;
 use std::path::{Path, PathBuf};
 
 /// Granular column collapse: runout error against wall time.

@@ -2,8 +2,8 @@
 //! timed run, writing files, and the power-law fit.
 
 use crate::records::Summary;
-use pfem::config::Scene;
 use pfem::driver::{run, RunOptions};
+use pfem::scene::Scene;
 use std::path::{Path, PathBuf};
 
 /// A benchmark's copy of `base`: no VTK, no checkpoints, the first body at

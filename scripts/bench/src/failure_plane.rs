@@ -2,8 +2,8 @@
 
 use crate::common::{create_dir, quiet, run_timed, write_table};
 use crate::table::Markdown;
-use pfem::config::Scene;
 use pfem::output::{line_chart, Curve};
+use pfem::scene::Scene;
 use std::path::{Path, PathBuf};
 
 /// The column's early failure plane against particle spacing.

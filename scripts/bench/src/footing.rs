@@ -2,8 +2,8 @@
 
 use crate::common::{create_dir, run_scene, runs_dir, write_file, write_table};
 use crate::table::Markdown;
-use pfem::config::{ElementKind, Fill, Refinement, Scene};
 use pfem::output::{line_chart, Curve};
+use pfem::scene::{ElementKind, Fill, Refinement, Scene};
 use std::path::{Path, PathBuf};
 
 /// Tresca strip footing: N_c error against wall time.

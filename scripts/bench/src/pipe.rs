@@ -3,8 +3,8 @@
 use crate::common::{create_dir, missing_body, run_timed, runs_dir, write_table};
 use crate::records::History;
 use crate::table::Markdown;
-use pfem::config::{Interface, Scene, Shape};
 use pfem::output::{line_chart, Curve};
+use pfem::scene::{Interface, Scene, Shape};
 use std::path::{Path, PathBuf};
 
 /// The rough pipe: wished in place with soil all round it (the full-flow
@@ -258,7 +258,7 @@ pub fn run(args: &Args, out: &Path) -> Result<(), pfem::Error> {
 #[cfg(test)]
 mod tests {
     use super::{depth_of, mean_near, pipe_index, trench_at};
-    use pfem::config::{Scene, Shape};
+    use pfem::scene::{Scene, Shape};
     use std::path::Path;
 
     /// Moving the trench keeps the slot's walls on the surface, the box's

@@ -3,8 +3,8 @@
 use crate::common::{create_dir, io_err, write_file, write_table};
 use crate::records::{Summary, Timings};
 use crate::table::Markdown;
-use pfem::config::Scene;
 use pfem::output::{line_chart, Curve};
+use pfem::scene::Scene;
 use std::path::{Path, PathBuf};
 
 /// MPI scaling of the column collapse.

@@ -3,8 +3,8 @@
 use crate::common::{create_dir, power_law, run_scene, runs_dir, write_file, write_table};
 use crate::records::{History, Summary, Timings};
 use crate::table::Markdown;
-use pfem::config::Scene;
 use pfem::output::{line_chart, Curve};
+use pfem::scene::Scene;
 use pfem::state::State;
 use std::path::{Path, PathBuf};
 

@@ -2,8 +2,8 @@
 
 use crate::common::{create_dir, write_table};
 use crate::table::Markdown;
-use pfem::config::{LinearSolver, Scene, SolverSettings};
 use pfem::output::{line_chart, Curve};
+use pfem::scene::{LinearSolver, Scene, SolverSettings};
 use pfem::state::State;
 use pfem::step::{prepare, Context};
 use std::path::{Path, PathBuf};

@@ -7,7 +7,7 @@ mod sweeps;
 use crate::common::{create_dir, write_file, write_table};
 use crate::records::Summary;
 use crate::table::Markdown;
-use pfem::config::Scene;
+use pfem::scene::Scene;
 use runs::run_case;
 use std::path::{Path, PathBuf};
 use sweeps::cases;

@@ -1,7 +1,7 @@
 //! The atlas's sweeps: which scenes, which values, which answer and reference.
 
 use super::{Answer, Case, Reference};
-use pfem::config::{ElementKind, Fill, Interface, Model, NonAssociated, Scene, Shape};
+use pfem::scene::{ElementKind, Fill, Interface, Model, NonAssociated, Scene, Shape};
 use std::path::{Path, PathBuf};
 
 const FOOTING: &str = "configs/footing_tresca.toml";
