@@ -1,230 +1,65 @@
-//! The typed records of a run: one [`StepRecord`] per step (history.csv)
-//! and one [`TimingRecord`] per step (timings.csv). The driver makes them,
-//! `crate::output` writes and reads them, `crate::report` and the tests
-//! read their fields, never column names.
+//! The typed records of a run: one [`StepRecord`] per step (history.csv),
+//! one [`TimingRecord`] per step (timings.csv), one [`AdaptRecord`] per
+//! solve of an adapted step (adapt.csv) and one [`SeriesEntry`] per VTK
+//! file of the series. The driver makes them, `crate::output` writes and
+//! reads them, `crate::report` and the tests read their fields, never
+//! column names or positions.
+//!
+//! Each CSV record is written and read through serde by the csv crate:
+//! the serde field names of its type are its columns (see [`columns`]),
+//! and a row is read back by column name. The reals of history.csv are
+//! written with Rust's `{}` for `f64` (the shortest text that parses back
+//! to the same bits, never an exponent; `NaN`, `inf`, `-inf` for
+//! non-finite values); those of timings.csv and adapt.csv with the csv
+//! crate's own float text.
 
-use crate::energy::{EnergyBudget, HISTORY_ENERGY_COLUMNS};
+use serde::de::{self, Deserializer, Visitor};
+use serde::{Deserialize, Serialize};
 
-/// Per-body history.csv columns, in order, after `NAME_`: bounding-box
-/// lower-left corner, force of the soil, reference-point (centroid)
-/// position, displacement, velocity, angular velocity, rotation, moment.
-pub const HISTORY_BODY_COLUMNS: [&str; 13] = [
-    "x", "y", "fx", "fy", "cx", "cy", "dx", "dy", "vx", "vy", "omega", "angle", "moment",
-];
+mod history;
 
-/// The step-independent columns of history.csv, in order.
-pub const HISTORY_STEP_COLUMNS: [&str; 11] = [
-    "step",
-    "time",
-    "dt",
-    "retries",
-    "particles",
-    "elements",
-    "area",
-    "kinetic_energy",
-    "ipm_iterations",
-    "pressure_iterations",
-    "pressure_change",
-];
+pub use history::{BodyRecord, EnergyRecord, StepRecord};
 
-/// One row of history.csv.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct StepRecord {
-    /// Step number (1-based).
-    pub step: usize,
-    /// Time at the start of the step.
-    pub time: f64,
-    /// Δt used.
-    pub dt: f64,
-    /// Retries with Δt/2.
-    pub retries: u32,
-    /// Particles.
-    pub particles: usize,
-    /// Elements.
-    pub elements: usize,
-    /// Mesh area.
-    pub area: f64,
-    /// Kinetic energy `½vᵀMv` of the solved velocities.
-    pub kinetic_energy: f64,
-    /// Interior-point iterations of the last solve.
-    pub ipm_iterations: u32,
-    /// Solves of the pressure iteration.
-    pub pressure_iterations: u32,
-    /// The pressure iteration's last relative change.
-    pub pressure_change: f64,
-    /// One record per rigid body, in scene order.
-    pub bodies: Vec<BodyRecord>,
-    /// The step's energy budget.
-    pub energy: EnergyRecord,
-}
+/// The column names of a record type: the serde names of its fields, in
+/// order (those of the struct its serde form goes through, for a type
+/// with `#[serde(from = ...)]`); empty for a type that is not a struct.
+pub fn columns<'de, T: Deserialize<'de>>() -> &'static [&'static str] {
+    /// A deserializer that only notes the field names a struct asks for.
+    struct Fields<'a>(&'a mut &'static [&'static str]);
 
-/// A rigid body's columns of a step (named `NAME_x`, … in the header; see
-/// [`HISTORY_BODY_COLUMNS`]).
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct BodyRecord {
-    /// Lower-left corner of its bounding box at the start of the step.
-    pub x: [f64; 2],
-    /// Force of the soil on it.
-    pub force: [f64; 2],
-    /// Reference point (centroid).
-    pub centroid: [f64; 2],
-    /// Displacement since the start.
-    pub displacement: [f64; 2],
-    /// Velocity in the step.
-    pub velocity: [f64; 2],
-    /// Angular velocity.
-    pub omega: f64,
-    /// Rotation since the start.
-    pub angle: f64,
-    /// Moment of the soil about the centroid.
-    pub moment: f64,
-}
+    impl<'de> Deserializer<'de> for Fields<'_> {
+        type Error = de::value::Error;
 
-impl BodyRecord {
-    /// The values in the order of [`HISTORY_BODY_COLUMNS`].
-    pub fn values(&self) -> [f64; 13] {
-        let (x, f, c, d, v) = (
-            self.x,
-            self.force,
-            self.centroid,
-            self.displacement,
-            self.velocity,
-        );
-        [
-            x[0],
-            x[1],
-            f[0],
-            f[1],
-            c[0],
-            c[1],
-            d[0],
-            d[1],
-            v[0],
-            v[1],
-            self.omega,
-            self.angle,
-            self.moment,
-        ]
-    }
-
-    /// The record of the values in the order of [`HISTORY_BODY_COLUMNS`].
-    pub fn from_values(v: &[f64]) -> Self {
-        BodyRecord {
-            x: [v[0], v[1]],
-            force: [v[2], v[3]],
-            centroid: [v[4], v[5]],
-            displacement: [v[6], v[7]],
-            velocity: [v[8], v[9]],
-            omega: v[10],
-            angle: v[11],
-            moment: v[12],
+        fn deserialize_any<V: Visitor<'de>>(self, _: V) -> Result<V::Value, Self::Error> {
+            Err(de::Error::custom("not a struct"))
         }
-    }
-}
 
-/// The energy columns of a step (see [`HISTORY_ENERGY_COLUMNS`]).
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct EnergyRecord {
-    /// The step's budget.
-    pub budget: EnergyBudget,
-    /// Misfit relative to the step's terms.
-    pub residual: f64,
-    /// Absolute misfit.
-    pub misfit: f64,
-}
+        fn deserialize_struct<V: Visitor<'de>>(
+            self,
+            _name: &'static str,
+            fields: &'static [&'static str],
+            _visitor: V,
+        ) -> Result<V::Value, Self::Error> {
+            *self.0 = fields;
+            Err(de::Error::custom("only the field names are read"))
+        }
 
-impl EnergyRecord {
-    /// The record of a budget.
-    pub fn of(budget: &EnergyBudget) -> Self {
-        let v = budget.history_values();
-        EnergyRecord {
-            budget: *budget,
-            residual: v[9],
-            misfit: v[10],
+        serde::forward_to_deserialize_any! {
+            bool i8 i16 i32 i64 i128 u8 u16 u32 u64 u128 f32 f64 char str string
+            bytes byte_buf option unit unit_struct newtype_struct seq tuple
+            tuple_struct map enum identifier ignored_any
         }
     }
 
-    /// The values in the order of [`HISTORY_ENERGY_COLUMNS`].
-    pub fn values(&self) -> [f64; 11] {
-        let mut v = self.budget.history_values();
-        v[9] = self.residual;
-        v[10] = self.misfit;
-        v
-    }
-
-    /// The record of the values in the order of [`HISTORY_ENERGY_COLUMNS`].
-    pub fn from_values(v: &[f64]) -> Self {
-        EnergyRecord {
-            budget: EnergyBudget {
-                inertia: v[0],
-                kinetic_change: v[1],
-                numerical_dissipation: v[2],
-                work_gravity_soil: v[3],
-                work_gravity_bodies: v[4],
-                work_applied: v[5],
-                work_driven: v[6],
-                dissipation_plastic: v[7],
-                dissipation_contact: v[8],
-            },
-            residual: v[9],
-            misfit: v[10],
-        }
-    }
-
-    /// The sum of the magnitudes of the budget's terms.
-    pub fn scale(&self) -> f64 {
-        self.budget.scale()
-    }
-}
-
-impl StepRecord {
-    /// Number of columns of a history with `bodies` rigid bodies.
-    pub fn width(bodies: usize) -> usize {
-        HISTORY_STEP_COLUMNS.len()
-            + bodies * HISTORY_BODY_COLUMNS.len()
-            + HISTORY_ENERGY_COLUMNS.len()
-    }
-
-    /// The header of a history with rigid bodies `names`.
-    pub fn header(names: &[String]) -> Vec<String> {
-        let mut h: Vec<String> = HISTORY_STEP_COLUMNS.iter().map(|s| s.to_string()).collect();
-        for n in names {
-            h.extend(HISTORY_BODY_COLUMNS.iter().map(|c| format!("{n}_{c}")));
-        }
-        h.extend(HISTORY_ENERGY_COLUMNS.iter().map(|s| s.to_string()));
-        h
-    }
-
-    /// The record of one row of numbers with `bodies` rigid bodies.
-    pub fn from_values(v: &[f64], bodies: usize) -> Self {
-        let nb = HISTORY_BODY_COLUMNS.len();
-        let e = HISTORY_STEP_COLUMNS.len() + bodies * nb;
-        StepRecord {
-            step: v[0] as usize,
-            time: v[1],
-            dt: v[2],
-            retries: v[3] as u32,
-            particles: v[4] as usize,
-            elements: v[5] as usize,
-            area: v[6],
-            kinetic_energy: v[7],
-            ipm_iterations: v[8] as u32,
-            pressure_iterations: v[9] as u32,
-            pressure_change: v[10],
-            bodies: (0..bodies)
-                .map(|b| {
-                    let s = HISTORY_STEP_COLUMNS.len() + b * nb;
-                    BodyRecord::from_values(&v[s..s + nb])
-                })
-                .collect(),
-            energy: EnergyRecord::from_values(&v[e..]),
-        }
-    }
+    let mut fields: &'static [&'static str] = &[];
+    // Always an error: the field names are all it is asked for.
+    let _ = T::deserialize(Fields(&mut fields));
+    fields
 }
 
 /// One row of timings.csv: the wall seconds of a step's phases, every
 /// retried attempt and pressure pass included.
-#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct TimingRecord {
     /// Step number (1-based).
     pub step: usize,
@@ -241,8 +76,94 @@ pub struct TimingRecord {
 impl TimingRecord {
     /// The header of timings.csv.
     pub fn header() -> Vec<String> {
-        ["step", "t_mesh", "t_assemble", "t_solve", "t_output"]
-            .map(String::from)
-            .to_vec()
+        columns::<Self>().iter().map(|s| s.to_string()).collect()
     }
 }
+
+/// One row of adapt.csv: a solve of an adapted step. In checkpoint.json
+/// it is kept as the tuple `[step, cycle, particles, objective]` (see
+/// [`adapt_tuples`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct AdaptRecord {
+    /// Step number (1-based).
+    pub step: usize,
+    /// Cycle of the step: 0 for the cloud the step started with.
+    pub cycle: usize,
+    /// Particles of the cloud solved.
+    pub particles: usize,
+    /// Objective of the solve.
+    pub objective: f64,
+}
+
+impl AdaptRecord {
+    /// The header of adapt.csv.
+    pub fn header() -> Vec<String> {
+        columns::<Self>().iter().map(|s| s.to_string()).collect()
+    }
+}
+
+/// `#[serde(with)]` for a list of [`AdaptRecord`]s as tuples
+/// `[step, cycle, particles, objective]`, the form checkpoint.json has.
+pub mod adapt_tuples {
+    use super::AdaptRecord;
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    type Tuple = (usize, usize, usize, f64);
+
+    /// Writes `rows` as a list of tuples.
+    ///
+    /// # Errors
+    /// As the serializer's.
+    pub fn serialize<S: Serializer>(rows: &[AdaptRecord], s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(
+            rows.iter()
+                .map(|r| (r.step, r.cycle, r.particles, r.objective)),
+        )
+    }
+
+    /// Reads a list of tuples.
+    ///
+    /// # Errors
+    /// As the deserializer's.
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<AdaptRecord>, D::Error> {
+        let rows = Vec::<Tuple>::deserialize(d)?;
+        Ok(rows
+            .into_iter()
+            .map(|(step, cycle, particles, objective)| AdaptRecord {
+                step,
+                cycle,
+                particles,
+                objective,
+            })
+            .collect())
+    }
+}
+
+/// One data file of the VTK series (series.pvd): the time it shows, its
+/// name, and its part (0 the soil, 1 the rigid bodies). Its serde form is
+/// the tuple `[time, file, part]`, as checkpoint.json keeps it.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(from = "(f64, String, u32)", into = "(f64, String, u32)")]
+pub struct SeriesEntry {
+    /// Time of the step written.
+    pub time: f64,
+    /// File name, relative to the series' directory.
+    pub file: String,
+    /// Part: several parts at one time are shown together.
+    pub part: u32,
+}
+
+impl From<(f64, String, u32)> for SeriesEntry {
+    fn from((time, file, part): (f64, String, u32)) -> Self {
+        SeriesEntry { time, file, part }
+    }
+}
+
+impl From<SeriesEntry> for (f64, String, u32) {
+    fn from(e: SeriesEntry) -> Self {
+        (e.time, e.file, e.part)
+    }
+}
+
+#[cfg(test)]
+mod tests;

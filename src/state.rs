@@ -4,10 +4,10 @@
 //! Everything a later step, the output or a checkpoint reads lives here;
 //! the modules that read it (`step`, `report`, `output`) sit above it.
 
-use crate::config::Scene;
 use crate::mesh::ParticleLookup;
 use crate::particles::{fill_bodies, Particles};
 use crate::rigid::Rigid;
+use crate::scene::Scene;
 
 /// The evolving state: particles and rigid bodies.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -30,7 +30,7 @@ pub struct State {
     pub next_dt: f64,
     /// The indicator level, as a share of the step's dissipation, down to
     /// which the first adapted step refined; later adapted steps refine
-    /// every element above it ([`crate::step::adapt`]; 0 before).
+    /// every element above it ([`crate::adapt`]; 0 before).
     #[serde(default)]
     pub adapt_level: f64,
 }

@@ -4,9 +4,10 @@
 
 use super::frame::{write_rigid, write_soil};
 use super::{Checkpoint, RunOptions};
+use crate::adapt::Cycle;
 use crate::error::Error;
 use crate::output::{write_json_atomic, History, Series, TimingLog};
-use crate::record::{BodyRecord, EnergyRecord, StepRecord, TimingRecord};
+use crate::record::{AdaptRecord, BodyRecord, EnergyRecord, SeriesEntry, StepRecord, TimingRecord};
 use crate::report::{Accumulated, ColumnReport, LastStep};
 use crate::solve::Accuracy;
 use crate::state::State;
@@ -65,8 +66,8 @@ impl<'a> Recorder<'a> {
         // Every rank writes into the directory rank 0 made.
         ctx.comm.barrier();
         let mut series = Series::default();
-        for (t, f, part) in &acc.series {
-            series.push_part(*t, f.clone(), *part);
+        for e in &acc.series {
+            series.push_part(e.time, e.file.clone(), e.part);
         }
         let bar = progress_bar(
             ctx.scene.time.steps as u64,
@@ -89,10 +90,16 @@ impl<'a> Recorder<'a> {
         })
     }
 
-    /// Sees a solved step before the update: decides whether the run is at
-    /// rest, writes the step's frame and records; returns whether this is
-    /// the run's last step.
-    pub fn observe(&mut self, state: &State, solved: &Solved) -> Result<bool, Error> {
+    /// Sees a solved step before the update, with the solves of its
+    /// adaptive cycles (none where it does not adapt): decides whether the
+    /// run is at rest, writes the step's frame and records; returns whether
+    /// this is the run's last step.
+    pub fn observe(
+        &mut self,
+        state: &State,
+        solved: &Solved,
+        cycles: &[Cycle],
+    ) -> Result<bool, Error> {
         let scene = self.ctx.scene;
         let res = &solved.fields;
         let step = state.step + 1;
@@ -123,7 +130,7 @@ impl<'a> Recorder<'a> {
             })?;
         }
         self.timings.add(&timings);
-        self.account(state, solved);
+        self.account(state, solved, cycles);
         if let Some(records) = &mut self.records {
             records.push(record);
         }
@@ -144,13 +151,21 @@ impl<'a> Recorder<'a> {
             compress,
         )?;
         self.series.push(state.time, &file);
-        self.acc.series.push((state.time, file, 0));
+        self.acc.series.push(SeriesEntry {
+            time: state.time,
+            file,
+            part: 0,
+        });
         if comm.is_root() {
             if !state.rigid.is_empty() {
                 let rfile = format!("rigid_{step:05}.vtu");
                 write_rigid(&self.out.join(&rfile), &state.rigid, res)?;
                 self.series.push_part(state.time, &rfile, 1);
-                self.acc.series.push((state.time, rfile, 1));
+                self.acc.series.push(SeriesEntry {
+                    time: state.time,
+                    file: rfile,
+                    part: 1,
+                });
             }
             self.series.write(&self.out.join("series.pvd"))?;
         }
@@ -158,7 +173,7 @@ impl<'a> Recorder<'a> {
     }
 
     /// The step's share of the running figures.
-    fn account(&mut self, state: &State, solved: &Solved) {
+    fn account(&mut self, state: &State, solved: &Solved, cycles: &[Cycle]) {
         let (res, acc) = (&solved.fields, &mut self.acc);
         let first_step = acc.first_forces.is_empty();
         if first_step {
@@ -170,8 +185,13 @@ impl<'a> Recorder<'a> {
         acc.max_kinetic_energy = acc.max_kinetic_energy.max(res.kinetic_energy);
         let step = state.step + 1;
         let root = self.ctx.comm.is_root();
-        for (k, c) in solved.adapt.iter().enumerate() {
-            acc.adapt.push((step, k, c.particles, c.objective));
+        for (k, c) in cycles.iter().enumerate() {
+            acc.adapt.push(AdaptRecord {
+                step,
+                cycle: k,
+                particles: c.particles,
+                objective: c.objective,
+            });
             if root {
                 eprintln!(
                     "adapt: step {step} cycle {k}: {} particles, objective {:.9}, {:.2} s",

@@ -5,7 +5,7 @@
 //! vertex ids, at the edge midpoint and with the mean velocity of the edge's
 //! ends. Nothing is numbered until the gathered program sorts the keys.
 
-use crate::config::ElementKind;
+use crate::scene::ElementKind;
 
 /// Key of a mesh node: `(id, id)` for a vertex (particle), `(a, b)` with
 /// `a < b` for the midside node of edge `ab`.
@@ -62,10 +62,7 @@ pub struct Element {
     pub vertices: [f64; 6],
     /// Node velocities at the start of the step, in node order.
     pub vel: [[f64; 2]; 6],
-    /// Body index (material lookup): the highest of its vertices'. A
-    /// particle on an edge two bodies share belongs to the lower-index body
-    /// (docs/design.md §5), so an element beside the edge takes the body on
-    /// whose side it lies.
+    /// Body index (material lookup): [`element_body`] of its vertices'.
     pub body: u32,
 }
 
@@ -114,8 +111,16 @@ pub fn element(t: &[u64; 3], kind: ElementKind, particles: &dyn ParticleLookup) 
         nodes,
         vertices: [p[0][0], p[0][1], p[1][0], p[1][1], p[2][0], p[2][1]],
         vel,
-        body: t.iter().map(|&i| particles.body(i)).max().unwrap_or(0),
+        body: element_body(t.map(|i| particles.body(i))),
     }
+}
+
+/// The body an element of vertices of bodies `bodies` takes its material
+/// from: the highest index. A particle on an edge two bodies share belongs
+/// to the lower-index body (docs/design.md §5.4), so an element beside that
+/// edge takes the body on whose side it lies.
+pub fn element_body(bodies: [u32; 3]) -> u32 {
+    bodies[0].max(bodies[1]).max(bodies[2])
 }
 
 /// Midpoint of two points (or mean of two velocities).

@@ -7,9 +7,9 @@
 pub mod reference;
 pub mod vtk_pieces;
 
-use pfem::config::Scene;
 use pfem::driver::{run, RunOptions};
 use pfem::report::Summary;
+use pfem::scene::Scene;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -101,7 +101,7 @@ pub fn read_adapt(dir: &Path) -> Vec<(usize, f64)> {
     pfem::driver::read_adapt_csv(&path)
         .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
         .into_iter()
-        .map(|(_, _, n, objective)| (n, objective))
+        .map(|r| (r.particles, r.objective))
         .collect()
 }
 

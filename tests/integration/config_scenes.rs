@@ -2,7 +2,9 @@
 //! `tests/bad_scenes/` fails with an error naming its file, its key and the
 //! offending line.
 
-use pfem::config::{Scene, SceneError};
+use pfem::config::SceneError;
+
+use pfem::scene::Scene;
 use std::path::{Path, PathBuf};
 
 /// The `*.toml` files of a directory under the crate root, sorted (empty if absent).
@@ -99,6 +101,7 @@ const BAD: &[(&str, &str)] = &[
     ("memory_limit_negative", "limits.memory_gib"),
     ("quasi_static_unsupported", "bodies[0].shape"),
     ("bodies_overlapping", "bodies[1].shape"),
+    ("bodies_coincident", "bodies[1].shape"),
     ("cohesion_tiny_negative", "materials[0].cohesion"),
     ("cohesion_overflow", "materials[0].cohesion"),
     ("interface_two_keys", "rigid_bodies[0].interface"),

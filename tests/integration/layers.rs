@@ -16,7 +16,7 @@ const SCENES: [&str; 2] = [
 #[test]
 fn a_shared_edge_is_one_row_of_particles() {
     for path in SCENES {
-        let scene = pfem::config::Scene::load(Path::new(path)).unwrap();
+        let scene = pfem::scene::Scene::load(Path::new(path)).unwrap();
         let p = pfem::particles::fill_bodies(&scene);
         let n = p.len();
         let mut closest = f64::INFINITY;
@@ -62,7 +62,7 @@ fn layered_runs_are_the_same_for_one_to_eight_parts() {
         let s = read_summary(&one);
         // The mesh covers the layers: no hole, no overlap at the start.
         let initial = s.area_initial.expect("area_initial in summary.json");
-        let layers: f64 = pfem::config::Scene::load(Path::new(scene))
+        let layers: f64 = pfem::scene::Scene::load(Path::new(scene))
             .unwrap()
             .bodies
             .iter()

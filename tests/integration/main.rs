@@ -15,7 +15,6 @@ mod assembly_parts;
 mod cli;
 mod config_scenes;
 mod contact_forces;
-mod fuzz;
 mod layers;
 mod output_dir;
 mod output_files;

@@ -2,8 +2,8 @@
 
 use crate::common::{create_dir, run_scene, runs_dir, write_file, write_table};
 use crate::table::Markdown;
-use pfem::config::{ElementKind, Fill, Refinement, Scene};
 use pfem::output::{line_chart, Curve};
+use pfem::scene::{ElementKind, Fill, Refinement, Scene};
 use std::path::{Path, PathBuf};
 
 /// Tresca strip footing: N_c error against wall time.
@@ -280,7 +280,7 @@ fn seeds(args: &Args, adaptive: &Scene, out: &Path) -> Result<(), pfem::Error> {
         let errors: Vec<(usize, f64)> =
             pfem::driver::read_adapt_csv(&runs_dir(out).join("adapt.csv"))?
                 .into_iter()
-                .map(|(_, _, n, nc)| (n, 100.0 * (nc - exact) / exact))
+                .map(|r| (r.particles, 100.0 * (r.objective - exact) / exact))
                 .collect();
         let Some(&(n, e)) = errors.last() else {
             continue;
