@@ -7,7 +7,7 @@ use super::budget::{gib, Source, MIN_SCAN, SCAN_PER_PARTICLE};
 use super::validate::Checker;
 use crate::geometry::{intersection_area, penetration, perimeter};
 use crate::particles::{has_interior_particles, is_fillable, min_spacing, scan_estimate};
-use crate::scene::{num, Body, ElementKind, Mode, MotionKind, RigidBody, Scene};
+use crate::scene::{num, Body, ElementKind, Mode, MotionKind, RigidBody, Scene, Shape};
 use std::collections::HashMap;
 
 /// A spacing must be at least this fraction of the body's largest
@@ -239,6 +239,37 @@ impl Checker<'_> {
         }
     }
 
+    /// A free rigid body starts clear of every other rigid body: rigid
+    /// bodies do not collide with each other (only with the soil), so one
+    /// that starts inside another stays there.
+    pub(super) fn free_bodies_clear(&mut self, s: &Scene) {
+        let valid = |r: &RigidBody| r.shape.problem(false).is_none();
+        for (j, f) in s.rigid_bodies.iter().enumerate() {
+            if f.motion != MotionKind::Free || !valid(f) {
+                continue;
+            }
+            for (i, o) in s.rigid_bodies.iter().enumerate() {
+                if i == j || !valid(o) {
+                    continue;
+                }
+                let common = intersection_area(&outline(&f.shape), &outline(&o.shape));
+                if common > COMMON_AREA_TOL * f.shape.area().min(o.shape.area()) {
+                    self.fail(
+                        format!("rigid_bodies[{j}].shape"),
+                        format!(
+                            "free rigid body \"{}\" starts inside rigid body \"{}\" (an area of {} in common)",
+                            f.name,
+                            o.name,
+                            num(common)
+                        ),
+                        "place it clear of the other rigid bodies: rigid bodies touch the soil, not each other",
+                    );
+                    return;
+                }
+            }
+        }
+    }
+
     /// Quasi-static: every group of touching deformable bodies touches a
     /// rigid body that never moves. Without one the program has a
     /// rigid-body mode: the group moves as a block with whatever drives it,
@@ -404,6 +435,20 @@ impl Checker<'_> {
 }
 
 /// Where a budget figure comes from, for a message.
+/// A shape's outline as a polygon: its vertices, or for a circle the
+/// inscribed 64-gon (within 0.2 % of its area).
+fn outline(shape: &Shape) -> Vec<[f64; 2]> {
+    match shape {
+        Shape::Circle { center, radius } => (0..64)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / 64.0;
+                [center[0] + radius * a.cos(), center[1] + radius * a.sin()]
+            })
+            .collect(),
+        _ => shape.vertices(),
+    }
+}
+
 fn source(from: &Source, key: &str, flag: &str) -> String {
     match from {
         Source::Machine(what) => format!("a share of {what}"),

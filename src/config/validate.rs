@@ -129,6 +129,7 @@ impl Scene {
                 c.contact(self, &at, r);
             }
         }
+        c.free_bodies_clear(self);
         self.report.check(self, &mut c.problems);
         if c.problems.is_empty() {
             // A property of the whole, otherwise valid, scene.

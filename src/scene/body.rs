@@ -1,6 +1,6 @@
 //! Deformable bodies: shape, spacing, refine zones.
 
-use super::{non_negative, positive, Fill, Point, Problems, Scene, Shape};
+use super::{non_negative, positive, Fill, Mode, Point, Problems, Scene, Shape};
 use crate::geometry::{collinear, crossing_edges, repeated_vertex};
 use serde::{Deserialize, Serialize};
 
@@ -93,6 +93,17 @@ impl Body {
             &format!("{at}.velocity"),
             || format!("the velocity must be finite, got {v:?}"),
             "use finite numbers",
+        );
+        p.require(
+            s.mode == Mode::Dynamic || v == [0.0, 0.0],
+            &format!("{at}.velocity"),
+            || {
+                format!(
+                    "a quasi-static step has no inertia, so an initial soil velocity {v:?} \
+                     would have no effect"
+                )
+            },
+            "remove the velocity, or set mode = \"dynamic\" to start the soil moving",
         );
         let shape_ok = self.shape.check(&format!("{at}.shape"), true, p);
         p.require(

@@ -202,6 +202,10 @@ pub struct MeshSettings {
 }
 
 impl MeshSettings {
+    /// Smallest jitter (× spacing): enough to break every co-circular tie
+    /// of the lattice (docs/design.md §5.4) far above rounding.
+    pub const MIN_JITTER: f64 = 1e-9;
+
     /// The alpha with which a triangle of the last step's mesh is kept.
     pub fn alpha_keep(&self) -> f64 {
         self.alpha_keep.unwrap_or(self.alpha).max(self.alpha)
@@ -447,9 +451,21 @@ impl MeshSettings {
         }
         let j = self.jitter;
         p.require(
-            non_negative(j) && j <= 1e-2,
+            j >= MeshSettings::MIN_JITTER && j <= 1e-2,
             "mesh.jitter",
-            || format!("the jitter must be in [0, 0.01] (× spacing), got {j:?}"),
+            || {
+                format!(
+                    "the jitter must be in [{:e}, 0.01] (× spacing), got {j:?}{}",
+                    MeshSettings::MIN_JITTER,
+                    if j < MeshSettings::MIN_JITTER && j >= 0.0 {
+                        ": without it lattice points are co-circular, their Delaunay \
+                         triangulation is not unique, and the parts of a decomposition \
+                         can choose differently (holes and overlaps that depend on --parts)"
+                    } else {
+                        ""
+                    }
+                )
+            },
             format!(
                 "use a tiny jitter such as {:e} (the default)",
                 default.jitter

@@ -1,6 +1,6 @@
 //! The headline numbers of summary.json.
 
-use super::{Problems, Scene};
+use super::{Mode, Problems, Scene};
 use serde::{Deserialize, Serialize};
 
 /// Headline numbers to report in summary.json.
@@ -39,10 +39,26 @@ impl Report {
                     format!("rigid body \"{name}\" does not move, so it penetrates nothing"),
                     "give it a velocity, a velocity_table or motion = \"free\"",
                 ),
+                Some(r) if r.leaves_soil(s) => p.fail(
+                    key,
+                    format!(
+                        "rigid body \"{name}\" moves away from the soil, so it penetrates nothing"
+                    ),
+                    "give it a velocity towards the soil (e.g. velocity = [0.0, -1.0] onto a \
+                     surface below it)",
+                ),
                 Some(_) => {}
             }
         }
         if let Some(name) = &self.granular_column {
+            if s.mode != Mode::Dynamic {
+                p.fail(
+                    "report.granular_column",
+                    "a runout and a deposit are the end of a flow, which a quasi-static \
+                     scene does not compute",
+                    "set mode = \"dynamic\", or remove this key from [report]",
+                );
+            }
             if !s.bodies.iter().any(|b| &b.name == name) {
                 let names: Vec<String> =
                     s.bodies.iter().map(|b| format!("\"{}\"", b.name)).collect();

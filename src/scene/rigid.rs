@@ -77,6 +77,40 @@ pub enum MotionKind {
 }
 
 impl RigidBody {
+    /// Whether a prescribed body starts moving away from the soil: its
+    /// first nonzero velocity points away from (or along) the direction
+    /// from its centroid to the nearest soil. A free body falls where
+    /// gravity takes it, and a body whose centroid is in the soil is
+    /// judged by nothing here.
+    pub(crate) fn leaves_soil(&self, s: &Scene) -> bool {
+        if self.motion == MotionKind::Free {
+            return false;
+        }
+        let v = match &self.velocity_table {
+            Some(t) => t
+                .iter()
+                .map(|row| [row[1], row[2]])
+                .find(|v| *v != [0.0, 0.0])
+                .unwrap_or([0.0, 0.0]),
+            None => self.velocity,
+        };
+        let c = self.shape.centroid();
+        // The nearest point of the soil, seen from the body's centroid.
+        let nearest = s
+            .bodies
+            .iter()
+            .map(|b| b.shape.project(c))
+            .min_by(|a, b| a.distance.total_cmp(&b.distance));
+        match nearest {
+            Some(pr) if pr.distance > 0.0 => {
+                let d = [pr.closest[0] - c[0], pr.closest[1] - c[1]];
+                v[0] * d[0] + v[1] * d[1] <= 0.0
+            }
+            // The centroid is in the soil already, or there is no soil.
+            _ => false,
+        }
+    }
+
     /// Whether it can move: free, a table with a nonzero velocity in some
     /// row, or a nonzero velocity.
     pub(crate) fn moves(&self) -> bool {

@@ -31,6 +31,11 @@ fn load_err(path: &Path) -> SceneError {
 
 /// Bad scene → the key its error must name.
 const BAD: &[(&str, &str)] = &[
+    ("jitter_zero", "mesh.jitter"),
+    ("soil_velocity_quasi_static", "bodies[0].velocity"),
+    ("column_report_quasi_static", "report.granular_column"),
+    ("penetration_pulled_away", "report.penetration"),
+    ("free_inside_fixed", "rigid_bodies[0].shape"),
     ("free_zero_mass", "rigid_bodies[0].mass"),
     ("free_no_mass", "rigid_bodies[0].motion"),
     ("free_quasi_static", "rigid_bodies[0].motion"),
