@@ -451,13 +451,13 @@ impl MeshSettings {
         }
         let j = self.jitter;
         p.require(
-            j >= MeshSettings::MIN_JITTER && j <= 1e-2,
+            (MeshSettings::MIN_JITTER..=1e-2).contains(&j),
             "mesh.jitter",
             || {
                 format!(
                     "the jitter must be in [{:e}, 0.01] (× spacing), got {j:?}{}",
                     MeshSettings::MIN_JITTER,
-                    if j < MeshSettings::MIN_JITTER && j >= 0.0 {
+                    if (0.0..MeshSettings::MIN_JITTER).contains(&j) {
                         ": without it lattice points are co-circular, their Delaunay \
                          triangulation is not unique, and the parts of a decomposition \
                          can choose differently (holes and overlaps that depend on --parts)"
