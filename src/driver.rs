@@ -73,93 +73,6 @@ fn start(scene: &Scene, opts: &RunOptions) -> Result<Checkpoint, Error> {
     })
 }
 
-/// The lock file of an output directory ([`outdir::lock`]): pfem's own,
-/// never removed, neither a result nor a user's file.
-const LOCK_FILE: &str = ".pfem.lock";
-
-/// The files a run writes, for [`remove_stale_outputs`].
-const OUTPUT_FILES: [&str; 8] = [
-    "history.csv",
-    "adapt.csv",
-    "timings.csv",
-    "timings.json",
-    "summary.json",
-    "checkpoint.json",
-    "series.pvd",
-    "force_displacement.png",
-];
-
-/// Removes what an earlier run left in `out` — its step files, series,
-/// records and checkpoint and their temporary siblings, and nothing else — so that a fresh run into an
-/// old directory leaves no file of the old run behind for a reader or a
-/// later `--resume` to pick up. Says on stderr how many it removed.
-fn remove_stale_outputs(out: &Path) -> Result<(), Error> {
-    let io = |path: &Path| {
-        let path = path.to_path_buf();
-        move |source| Error::Io { path, source }
-    };
-    let mut removed = 0;
-    for entry in std::fs::read_dir(out).map_err(io(out))? {
-        let path = entry.map_err(io(out))?.path();
-        let Some(name) = path.file_name().and_then(|n| n.to_str()) else {
-            continue;
-        };
-        if is_output_name(name) && path.is_file() {
-            std::fs::remove_file(&path).map_err(io(&path))?;
-            removed += 1;
-        }
-    }
-    if removed > 0 {
-        eprintln!(
-            "removed {removed} file(s) of an earlier run from {} (step files, series, records, \
-             checkpoint; other files are left)",
-            out.display()
-        );
-    }
-    Ok(())
-}
-
-/// Whether `name` is the name of a file a run writes: a step file
-/// (`particles_*` or `rigid_*`, `.vtu` or `.pvtu`), one of [`OUTPUT_FILES`],
-/// or a temporary sibling of either that a killed run left behind
-/// ([`crate::output::temporary_target`]).
-fn is_output_name(name: &str) -> bool {
-    let name = crate::output::temporary_target(name).unwrap_or(name);
-    let step_file = (name.starts_with("particles_") || name.starts_with("rigid_"))
-        && (name.ends_with(".vtu") || name.ends_with(".pvtu"));
-    step_file || OUTPUT_FILES.contains(&name)
-}
-
-/// Removes the temporary files a run killed while writing left in `out`
-/// ([`is_output_name`]; the files they were to replace are kept), so that
-/// a resumed run's directory holds only finished files. Says on stderr how
-/// many it removed.
-fn remove_stale_temporaries(out: &Path) -> Result<(), Error> {
-    let io = |path: &Path, source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    };
-    let mut removed = 0;
-    for entry in std::fs::read_dir(out).map_err(|e| io(out, e))? {
-        let path = entry.map_err(|e| io(out, e))?.path();
-        let Some(name) = path.file_name().and_then(|n| n.to_str()) else {
-            continue;
-        };
-        if crate::output::temporary_target(name).is_some() && is_output_name(name) && path.is_file()
-        {
-            std::fs::remove_file(&path).map_err(|e| io(&path, e))?;
-            removed += 1;
-        }
-    }
-    if removed > 0 {
-        eprintln!(
-            "removed {removed} temporary file(s) a killed run left in {}",
-            out.display()
-        );
-    }
-    Ok(())
-}
-
 /// Runs a scene to its end, writing VTK series, history.csv, timings.csv,
 /// summary.json and checkpoints; with `opts.resume`, continues from the
 /// latest checkpoint in `opts.out`.
@@ -192,10 +105,10 @@ pub fn run(
         }
         let lock = outdir::lock(&opts.out, opts.resume)?;
         if opts.resume {
-            remove_stale_temporaries(&opts.out)?;
+            outdir::remove_stale_temporaries(&opts.out)?;
         } else {
             outdir::check_fresh(&opts.out, opts.overwrite)?;
-            remove_stale_outputs(&opts.out)?;
+            outdir::remove_stale_outputs(&opts.out)?;
         }
         Some(lock)
     } else {

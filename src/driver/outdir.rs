@@ -3,7 +3,6 @@
 //! `--overwrite` says so, never a resume that would cut a run short.
 //! Every refusal comes before any file in the directory is touched.
 
-use super::{is_output_name, LOCK_FILE};
 use crate::config::SceneError;
 use crate::error::Error;
 use std::fs::File;
@@ -12,6 +11,97 @@ use std::path::{Path, PathBuf};
 
 /// How many names a refusal lists before it says "and N more".
 const NAMES_SHOWN: usize = 4;
+
+/// The lock file of an output directory ([`lock`]): pfem's own, never
+/// removed, neither a result nor a user's file.
+const LOCK_FILE: &str = ".pfem.lock";
+
+/// The files a run writes besides its step files.
+const OUTPUT_FILES: [&str; 8] = [
+    "history.csv",
+    "adapt.csv",
+    "timings.csv",
+    "timings.json",
+    "summary.json",
+    "checkpoint.json",
+    "series.pvd",
+    "force_displacement.png",
+];
+
+/// Whether `name` is the name of a file a run writes: a step file
+/// (`particles_*` or `rigid_*`, `.vtu` or `.pvtu`), one of [`OUTPUT_FILES`],
+/// or a temporary sibling of either that a killed run left behind
+/// ([`crate::output::temporary_target`]).
+fn is_output_name(name: &str) -> bool {
+    let name = crate::output::temporary_target(name).unwrap_or(name);
+    let step_file = (name.starts_with("particles_") || name.starts_with("rigid_"))
+        && (name.ends_with(".vtu") || name.ends_with(".pvtu"));
+    step_file || OUTPUT_FILES.contains(&name)
+}
+
+/// Whether `name` is a temporary sibling of a file a run writes: what a
+/// run killed in the middle of a write leaves behind.
+fn is_own_temporary(name: &str) -> bool {
+    crate::output::temporary_target(name).is_some() && is_output_name(name)
+}
+
+/// Removes the plain files of `dir` whose names `which` accepts; returns
+/// how many.
+fn remove_files(dir: &Path, which: fn(&str) -> bool) -> Result<usize, Error> {
+    let io = |path: &Path, source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let mut removed = 0;
+    for entry in std::fs::read_dir(dir).map_err(|e| io(dir, e))? {
+        let path = entry.map_err(|e| io(dir, e))?.path();
+        let Some(name) = path.file_name().and_then(|n| n.to_str()) else {
+            continue;
+        };
+        if which(name) && path.is_file() {
+            std::fs::remove_file(&path).map_err(|e| io(&path, e))?;
+            removed += 1;
+        }
+    }
+    Ok(removed)
+}
+
+/// Removes what an earlier run left in `out` — its step files, series,
+/// records and checkpoint and their temporary siblings, and nothing else —
+/// so that a fresh run into an old directory leaves no file of the old run
+/// behind for a reader or a later `--resume` to pick up. Says on stderr how
+/// many it removed.
+///
+/// # Errors
+/// [`Error::Io`] when the directory does not list or a file does not go.
+pub(super) fn remove_stale_outputs(out: &Path) -> Result<(), Error> {
+    let removed = remove_files(out, is_output_name)?;
+    if removed > 0 {
+        eprintln!(
+            "removed {removed} file(s) of an earlier run from {} (step files, series, records, \
+             checkpoint; other files are left)",
+            out.display()
+        );
+    }
+    Ok(())
+}
+
+/// Removes the temporary files a run killed while writing left in `out`
+/// (the files they were to replace are kept), so that a resumed run's
+/// directory holds only finished files. Says on stderr how many it removed.
+///
+/// # Errors
+/// [`Error::Io`] when the directory does not list or a file does not go.
+pub(super) fn remove_stale_temporaries(out: &Path) -> Result<(), Error> {
+    let removed = remove_files(out, is_own_temporary)?;
+    if removed > 0 {
+        eprintln!(
+            "removed {removed} temporary file(s) a killed run left in {}",
+            out.display()
+        );
+    }
+    Ok(())
+}
 
 /// The held lock of an output directory, released when dropped (or when
 /// the process ends, however it ends: `flock` locks die with their holder,
@@ -115,9 +205,7 @@ fn occupants(dir: &Path) -> Result<(Vec<String>, Vec<String>), Error> {
     for entry in std::fs::read_dir(dir).map_err(io)? {
         let entry = entry.map_err(io)?;
         let name = entry.file_name().to_string_lossy().into_owned();
-        let own_temporary =
-            crate::output::temporary_target(&name).is_some() && is_output_name(&name);
-        if name == LOCK_FILE || own_temporary {
+        if name == LOCK_FILE || is_own_temporary(&name) {
             continue;
         }
         let is_file = entry.file_type().map(|t| t.is_file()).unwrap_or(false);
