@@ -61,9 +61,10 @@ impl BoxGrid {
         grid.nx = ((hi[0] - lo[0]) / cell).floor() as usize + 1;
         grid.ny = ((hi[1] - lo[1]) / cell).floor() as usize + 1;
         grid.cells = vec![Vec::new(); grid.nx * grid.ny];
-        for (k, (a, b)) in grid.boxes.clone().iter().enumerate() {
-            let (i0, j0) = grid.index(*a);
-            let (i1, j1) = grid.index(*b);
+        for k in 0..count {
+            let (a, b) = grid.boxes[k];
+            let (i0, j0) = grid.index(a);
+            let (i1, j1) = grid.index(b);
             if (i1 - i0 + 1) * (j1 - j0 + 1) > Self::MAX_CELLS {
                 grid.everywhere.push(k);
                 continue;

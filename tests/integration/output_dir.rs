@@ -98,7 +98,7 @@ fn a_fresh_run_into_a_directory_of_other_files_is_refused_untouched() {
     let o = pfem(&[], &scene, "--out", &dir);
     assert_refused(&o, "--out", "not pfem's");
     assert_eq!(snapshot(&dir), before);
-    // An empty directory, or one holding only a lock, is fine.
+    // An empty directory is fine.
     let empty = root.join("empty");
     std::fs::create_dir_all(&empty).unwrap();
     assert!(pfem(&[], &scene, "--out", &empty).status.success());
@@ -127,19 +127,22 @@ fn a_second_run_into_a_directory_in_use_is_refused_naming_the_holder() {
         );
         std::thread::sleep(Duration::from_millis(5));
     }
+    // Paused, the first run certainly holds its lock while the second tries.
+    let pid = rustix::process::Pid::from_child(&first);
+    rustix::process::kill_process(pid, rustix::process::Signal::STOP).unwrap();
     let second = pfem(&["--overwrite"], &scene, "--out", &a);
-    let still_running = first.try_wait().unwrap().is_none();
+    rustix::process::kill_process(pid, rustix::process::Signal::CONT).unwrap();
+    assert_refused(
+        &second,
+        "--out",
+        &format!("is in use by another pfem run (pid {})", first.id()),
+    );
     let done = first.wait_with_output().unwrap();
     assert!(
         done.status.success(),
         "{}",
         String::from_utf8_lossy(&done.stderr)
     );
-    if still_running {
-        assert_refused(&second, "--out", "is in use by another pfem run (pid");
-    } else {
-        eprintln!("the first run ended before the second started; lock not exercised");
-    }
     // The first run's files are those of a run alone.
     assert!(pfem(&[], &scene, "--out", &reference).status.success());
     for f in ["summary.json", "series.pvd", "particles_00040.vtu"] {
