@@ -109,7 +109,7 @@ fn a_second_run_into_a_directory_in_use_is_refused_naming_the_holder() {
     let root = crate::common::fresh_dir("output_dir", "concurrent");
     let scene = scene_with_steps(40, &root);
     let (a, reference) = (root.join("a"), root.join("reference"));
-    let mut first = Command::new(env!("CARGO_BIN_EXE_pfem"))
+    let first = Command::new(env!("CARGO_BIN_EXE_pfem"))
         .arg("run")
         .arg(&scene)
         .arg("--out")
