@@ -58,7 +58,15 @@ pub fn mesh_part_with_memory(
     if n < 3 || cloud.n_owned == 0 {
         return Vec::new();
     }
-    let points: Vec<Point> = cloud.pos.iter().map(|&[x, y]| Point { x, y }).collect();
+    let unit = unit_scale(&cloud.pos);
+    let points: Vec<Point> = cloud
+        .pos
+        .iter()
+        .map(|&[x, y]| Point {
+            x: x * unit,
+            y: y * unit,
+        })
+        .collect();
     let tri = triangulate(&points);
     let mut out: Vec<[u64; 3]> = tri
         .triangles
@@ -76,6 +84,36 @@ pub fn mesh_part_with_memory(
         .collect();
     out.sort_unstable();
     out
+}
+
+/// The power of two `2^−e` that brings the largest coordinate magnitude of
+/// `pos` into `[1, 2)` (1 when that is zero or not finite).
+///
+/// delaunator drops a point within an absolute `2·f64::EPSILON` of the one
+/// before it in its sweep, and its in-circle test multiplies four coordinate
+/// differences: in the scene's own units a cloud of spacing `1e-16` or less
+/// (lengths given in kilometres of a nanometre-scale model, say) lost
+/// points, and one of spacing `1e-80` would underflow. Scaled by a power of
+/// two every product and quotient is exact, so the triangulation is the one
+/// the unscaled arithmetic would give without those two limits, and the
+/// result depends on the cloud's shape only, not on its units.
+fn unit_scale(pos: &[[f64; 2]]) -> f64 {
+    let largest = pos
+        .iter()
+        .flat_map(|p| p.iter())
+        .fold(0.0f64, |m, x| m.max(x.abs()));
+    if !(largest > 0.0 && largest.is_finite()) {
+        return 1.0;
+    }
+    // e = ⌊log2 largest⌋ from the bits, exact for normal numbers; 2^−e is
+    // kept within the normal range.
+    let e = if largest >= f64::MIN_POSITIVE {
+        ((largest.to_bits() >> 52) & 0x7ff) as i64 - 1023
+    } else {
+        -1022
+    };
+    let e = e.clamp(-1022, 1022);
+    f64::from_bits(((1023 - e) as u64) << 52)
 }
 
 /// The canonical id triple of local triangle `t` if it passes the filter.
@@ -232,5 +270,59 @@ mod tests {
             3,
         );
         assert!(mesh_part(&c, 1e30, &|_| false).is_empty());
+    }
+
+    /// A jittered lattice of `n × n` points at spacing `h`, offset `o`.
+    fn lattice(n: usize, h: f64, o: f64) -> Vec<[f64; 2]> {
+        let mut pos = Vec::new();
+        let mut x = 0x9e37_79b9_7f4a_7c15u64;
+        let mut jitter = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for i in 0..n {
+            for j in 0..n {
+                let (a, b) = (jitter(), jitter());
+                pos.push([o + h * (i as f64 + 0.01 * a), o + h * (j as f64 + 0.01 * b)]);
+            }
+        }
+        pos
+    }
+
+    #[test]
+    fn the_mesh_does_not_depend_on_the_units_of_length() {
+        let n = 12;
+        let ids: Vec<u64> = (0..(n * n) as u64).collect();
+        let mesh_at = |scale: f64| {
+            let pos = lattice(n, 0.25 * scale, -1.0 * scale);
+            let h = vec![0.25 * scale; n * n];
+            mesh(&ids, &pos, &h, 2, 1.3, &|_| false)
+        };
+        let unit = mesh_at(1.0);
+        // Two triangles per lattice cell.
+        assert_eq!(unit.len(), 2 * (n - 1) * (n - 1));
+        for scale in [1e-30, 1e-18, 1e-15, 1e18, 1e30] {
+            assert_eq!(mesh_at(scale), unit, "lengths × {scale:e}");
+        }
+    }
+
+    #[test]
+    fn the_unit_scale_is_a_power_of_two_into_one_to_two() {
+        for largest in [1.0, 1.5, 3.0, 1e-18, 7e-300, 1e300, 5e-320] {
+            let s = unit_scale(&[[0.0, -largest], [largest * 0.5, 0.0]]);
+            assert_eq!(
+                s.to_bits() & ((1u64 << 52) - 1),
+                0,
+                "{s:e} is a power of two"
+            );
+            let m = largest * s;
+            if largest >= f64::MIN_POSITIVE {
+                assert!((1.0..2.0).contains(&m), "{largest:e} → {m}");
+            }
+        }
+        assert_eq!(unit_scale(&[]), 1.0);
+        assert_eq!(unit_scale(&[[f64::NAN, 0.0]]), 1.0);
     }
 }
