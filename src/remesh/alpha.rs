@@ -296,7 +296,7 @@ mod tests {
         let n = 12;
         let ids: Vec<u64> = (0..(n * n) as u64).collect();
         let mesh_at = |scale: f64| {
-            let pos = lattice(n, 0.25 * scale, -1.0 * scale);
+            let pos = lattice(n, 0.25 * scale, -scale);
             let h = vec![0.25 * scale; n * n];
             mesh(&ids, &pos, &h, 2, 1.3, &|_| false)
         };
