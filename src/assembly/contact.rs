@@ -32,6 +32,23 @@ fn contact_cone(interface: Interface, c: &Contact, touching: bool) -> ContactCon
     }
 }
 
+/// The rate `g/Δt` at which a contact's gap may close in a step of `dt`:
+/// zero for a node that touches ([`Contact::touches`]) or overlaps.
+///
+/// A touching node's gap is the cloud's jitter or round-off (1e-6 of a
+/// spacing on a flat surface under a footing), not a distance the node
+/// has to travel: divided by a tiny Δt it let the node run into the body
+/// at any speed, and a quasi-static footing's N_c depended on Δt alone
+/// (−3e-4 at Δt = 1e-15, a failed solve at 1e-25). Taken as closed, the
+/// step's answer is the same for every Δt.
+fn closing_rate(c: &Contact, dt: f64) -> f64 {
+    if c.touches() {
+        0.0
+    } else {
+        c.gap / dt
+    }
+}
+
 /// The kernel rows of a contact on the soil velocity (`h' = h − G V` for
 /// a prescribed body; a free body's velocity stays an unknown).
 ///
@@ -43,7 +60,7 @@ fn contact_cone(interface: Interface, c: &Contact, touching: bool) -> ContactCon
 /// of a chord of a circle), which no velocity can remove.
 fn rows_of(c: &Contact, b: &Rigid, dt: f64) -> ContactRows {
     let t = c.tangent();
-    let rate = c.gap.max(0.0) / dt;
+    let rate = closing_rate(c, dt);
     let law = contact_cone(b.interface, c, c.touches());
     let mut rows = contact_rows::<D2>(law, &c.normal, &t, rate);
     if b.is_free() {

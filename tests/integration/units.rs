@@ -109,3 +109,26 @@ fn bearing_capacity_factor_is_the_same_for_lengths_in_any_unit() {
         );
     }
 }
+
+#[test]
+fn a_quasi_static_step_gives_the_same_bearing_capacity_for_any_dt() {
+    // A quasi-static step is a rate problem: Δt only scales the move that
+    // follows. The footing's N_c once depended on it (−3e-4 at Δt = 1e-15,
+    // a failed solve at 1e-25): the jitter-size gaps of the surface nodes
+    // it touches, divided by Δt, let them run into it at any speed.
+    let mut base = Scene::load(Path::new("tests/scenes/footing_tresca_uniform.toml")).unwrap();
+    base.time.steps = 1;
+    let factor = |dt: f64| {
+        let mut s = base.clone();
+        s.time.dt = dt;
+        s.name = format!("footing_dt{dt:e}");
+        let sum = run_in_process(&s, &fresh_dir("units", &s.name), 1);
+        sum.bearing_capacity_factor
+            .expect("bearing-capacity report")
+    };
+    let unit = factor(base.time.dt);
+    assert!(unit > 4.0, "the footing carries load: N_c = {unit}");
+    for dt in [1e-10, 1e-15, 1e-20, 1e-25] {
+        assert_eq!(factor(dt), unit, "N_c at Δt = {dt:e}");
+    }
+}
