@@ -1,20 +1,26 @@
 //! The discrete energy budget of a step.
 //!
 //! Multiplying the step's optimality conditions by the solved velocities
-//! (`P x + q + Aᵀz = 0` times `x`, with `zᵀs = 0`) gives, for the
+//! (`P x + q + Aᵀz = 0` times `x`, with `Ax + s = b`) gives, for the
 //! backward-Euler velocity-form program of docs/design.md §2.7,
 //!
-//! `(v − vₙ)ᵀM v = Δt·(fᵀv + W_driven − D_plastic − D_contact)`,
+//! `(v − vₙ)ᵀM v = Δt·(fᵀv + W_driven − D_plastic − D_contact + zᵀs)`,
 //!
 //! summed over the program's soil nodes and free rigid bodies, where
 //! `(v − vₙ)ᵀM v = ½vᵀMv − ½vₙᵀMvₙ + ½(v − vₙ)ᵀM(v − vₙ)` (the change of
 //! kinetic energy plus backward Euler's numerical dissipation), `f` the
 //! gravity and applied loads, `W_driven = Σ p·V` the power of prescribed
-//! bodies on the soil, `D_plastic = Σ σ·Ēv` from the stress multipliers and
-//! `D_contact = −Σ p·(v − V − ω × r)` from the contact multipliers (which
-//! includes the gap term `p_n g/Δt` of gaps closing within the step). The
-//! identity holds to the solver's tolerance; [`EnergyBudget::residual`]
-//! measures how well.
+//! bodies on the soil, `D_plastic` the dissipation function of the solved
+//! strain rates (the program's own objective terms, `σ·Ēv + zᵀs` per
+//! stress point), `D_contact = −Σ p·(v − V − ω × r) + zᵀs` over the
+//! contacts (the interface's objective terms and the gap term `p_n g/Δt`
+//! of gaps closing within the step), and `zᵀs` the complementarity gap the
+//! interior point leaves: zero at an exact optimum, of the order of the
+//! solver's tolerance at its answer. Written with the multipliers alone
+//! (`σ·Ēv`, `−p·Δv`), the dissipations carried `−zᵀs` and came out
+//! negative for a body at rest — a cohesionless fill dissipates exactly
+//! nothing, yet read −1.3e-9 J a step. The identity holds to the solver's
+//! residuals; [`EnergyBudget::residual`] measures how well.
 
 /// One step's energy terms (energies: powers × Δt).
 #[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -37,6 +43,10 @@ pub struct EnergyBudget {
     pub dissipation_plastic: f64,
     /// `Δt·D_contact`.
     pub dissipation_contact: f64,
+    /// `Δt·zᵀs`: the interior point's complementarity gap, the energy the
+    /// solver's tolerance lets into the step (≥ 0; zero at an exact optimum).
+    #[serde(default)]
+    pub solver_gap: f64,
 }
 
 impl EnergyBudget {
@@ -45,6 +55,7 @@ impl EnergyBudget {
         self.work_gravity_soil + self.work_gravity_bodies + self.work_applied + self.work_driven
             - self.dissipation_plastic
             - self.dissipation_contact
+            + self.solver_gap
     }
 
     /// The sum of the magnitudes of all terms: the yardstick of a step's
@@ -57,6 +68,7 @@ impl EnergyBudget {
             + self.work_driven.abs()
             + self.dissipation_plastic.abs()
             + self.dissipation_contact.abs()
+            + self.solver_gap.abs()
     }
 
     /// `|inertia − right side|` relative to [`EnergyBudget::scale`] (0 when

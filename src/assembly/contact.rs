@@ -243,3 +243,37 @@ pub fn body_steps(bodies: &[Rigid], x: &dyn Fn(ColKey) -> Option<f64>) -> Vec<Bo
         })
         .collect()
 }
+
+/// The contacts' dissipation over a step of `dt`, `Δt·Σ (c·u + zᵀh)`: the
+/// interface's objective term (`limit·u`, adhesive interfaces) and the gap
+/// term `p_n·g/Δt` of gaps closing within the step, from the multipliers
+/// `z_of` and the solved columns `x`. Each is ≥ 0 (`z` lies in the dual
+/// cone, `h` is the gap rate), so a contact never reports energy put in;
+/// `−p·Δv` equals it less the contact's complementarity `zᵀs`.
+pub fn contact_dissipation(
+    contacts: &[Contact],
+    bodies: &[Rigid],
+    dt: f64,
+    z_of: &dyn Fn(RowKey) -> Option<Vec<f64>>,
+    x: &dyn Fn(ColKey) -> Option<f64>,
+) -> f64 {
+    let mut total = 0.0;
+    for c in contacts {
+        let body = &bodies[c.body as usize];
+        let law = contact_cone(body.interface, c, c.touches());
+        let rows = contact_rows::<D2>(law, &c.normal, &c.tangent(), closing_rate(c, dt));
+        let mut z = Vec::with_capacity(rows.rows);
+        for sub in 0..rows.n_cones {
+            z.extend(z_of(RowKey::Contact(c.node, c.body, sub as u8)).unwrap_or_default());
+        }
+        z.resize(rows.rows, 0.0);
+        let gap: f64 = z.iter().zip(&rows.h[..rows.rows]).map(|(z, h)| z * h).sum();
+        let u = if rows.n_aux > 0 {
+            x(ColKey::ContactAux(c.node, c.body, 0)).unwrap_or(0.0)
+        } else {
+            0.0
+        };
+        total += dt * (gap + rows.objective * u);
+    }
+    total
+}

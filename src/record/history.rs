@@ -207,7 +207,7 @@ impl From<BodyColumns> for BodyRecord {
 /// The energy columns of a step: the budget's terms (`energy_inertia`,
 /// `energy_kinetic_change`, `energy_numerical`, `work_gravity_soil`,
 /// `work_gravity_bodies`, `work_applied`, `work_driven`,
-/// `dissipation_plastic`, `dissipation_contact`), then `energy_residual`
+/// `dissipation_plastic`, `dissipation_contact`, `energy_solver_gap`), then `energy_residual`
 /// (relative to the step's own terms) and `energy_misfit` (the absolute
 /// |inertia − right side|: at rest every term is solver noise and only
 /// the latter means anything).
@@ -243,6 +243,8 @@ struct EnergyColumns {
     dissipation_plastic: f64,
     #[serde(serialize_with = "real")]
     dissipation_contact: f64,
+    #[serde(serialize_with = "real", default)]
+    energy_solver_gap: f64,
     #[serde(serialize_with = "real")]
     energy_residual: f64,
     #[serde(serialize_with = "real")]
@@ -262,6 +264,7 @@ impl From<EnergyRecord> for EnergyColumns {
             work_driven: b.work_driven,
             dissipation_plastic: b.dissipation_plastic,
             dissipation_contact: b.dissipation_contact,
+            energy_solver_gap: b.solver_gap,
             energy_residual: e.residual,
             energy_misfit: e.misfit,
         }
@@ -281,6 +284,7 @@ impl From<EnergyColumns> for EnergyRecord {
                 work_driven: c.work_driven,
                 dissipation_plastic: c.dissipation_plastic,
                 dissipation_contact: c.dissipation_contact,
+                solver_gap: c.energy_solver_gap,
             },
             residual: c.energy_residual,
             misfit: c.energy_misfit,

@@ -67,6 +67,7 @@ fn record(k: usize, bodies: usize) -> StepRecord {
                 work_driven: v(),
                 dissipation_plastic: v(),
                 dissipation_contact: v(),
+                solver_gap: v(),
             },
             residual: v(),
             misfit: v(),
@@ -95,6 +96,7 @@ fn bits(r: &StepRecord) -> Vec<u64> {
         t.work_driven,
         t.dissipation_plastic,
         t.dissipation_contact,
+        t.solver_gap,
         e.residual,
         e.misfit,
     ]);
@@ -138,7 +140,7 @@ fn the_headers_are_the_serde_field_names() {
     want.extend(
         "energy_inertia energy_kinetic_change energy_numerical work_gravity_soil \
          work_gravity_bodies work_applied work_driven dissipation_plastic dissipation_contact \
-         energy_residual energy_misfit"
+         energy_solver_gap energy_residual energy_misfit"
             .split(' ')
             .map(String::from),
     );
@@ -238,6 +240,26 @@ fn a_history_of_the_old_cell_writer_is_written_back_byte_for_byte() {
         h.push(r).unwrap();
     }
     assert_eq!(std::fs::read_to_string(&path).unwrap(), PIPE_HISTORY);
+}
+
+#[test]
+fn a_history_without_the_solver_gap_column_reads_with_a_zero_gap() {
+    // Histories written before `energy_solver_gap` existed.
+    let mut lines: Vec<Vec<&str>> = PIPE_HISTORY
+        .lines()
+        .map(|l| l.split(',').collect())
+        .collect();
+    let at = lines[0]
+        .iter()
+        .position(|c| *c == "energy_solver_gap")
+        .unwrap();
+    for l in &mut lines {
+        l.remove(at);
+    }
+    let old: String = lines.iter().map(|l| l.join(",") + "\n").collect();
+    let records: Vec<StepRecord> = read_csv(&old);
+    assert_eq!(records, read_csv::<StepRecord>(PIPE_HISTORY));
+    assert!(records.iter().all(|r| r.energy.budget.solver_gap == 0.0));
 }
 
 #[test]

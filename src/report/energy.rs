@@ -28,6 +28,9 @@ pub struct EnergyTotals {
     pub dissipation_plastic: f64,
     /// Σ contact dissipation.
     pub dissipation_contact: f64,
+    /// Σ energy let in by the solver's complementarity gap.
+    #[serde(default)]
+    pub energy_solver_gap: f64,
     /// Largest relative residual of a moving step.
     pub energy_residual_max: f64,
     /// Steps at rest (terms below 1e-6 of the largest step's).
@@ -52,6 +55,7 @@ pub fn energy_totals(records: &[StepRecord]) -> EnergyTotals {
         work_driven: sum(|r| r.energy.budget.work_driven),
         dissipation_plastic: sum(|r| r.energy.budget.dissipation_plastic),
         dissipation_contact: sum(|r| r.energy.budget.dissipation_contact),
+        energy_solver_gap: sum(|r| r.energy.budget.solver_gap),
         energy_residual_max: records
             .iter()
             .zip(&scale)

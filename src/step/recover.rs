@@ -6,7 +6,7 @@
 use super::assemble::Assembled;
 use super::remesh::Mesh;
 use super::Context;
-use crate::assembly::{body_steps, soil_contact_forces};
+use crate::assembly::{body_steps, contact_dissipation, soil_contact_forces};
 use crate::assembly::{ColKey, MaterialForm, RowKey, VelocityElement, OPS_LEN};
 use crate::energy::EnergyBudget;
 use crate::mesh::Element;
@@ -141,6 +141,13 @@ pub fn extract(
         },
         dt,
     );
+    // The contacts' dissipation from their own terms; −p·Δv (what
+    // body_energy sums) falls short of it by their complementarity.
+    let contact = contact_dissipation(&asm.contacts, &state.rigid, dt, &z_of, &|k| {
+        col(k).map(|j| sol.x[j])
+    });
+    energy.solver_gap += contact - energy.dissipation_contact;
+    energy.dissipation_contact = contact;
     // P holds M/Δt on the velocity columns.
     let p = &prog.p;
     let kinetic_energy = (0..p.n)
@@ -216,7 +223,11 @@ fn element_fields<E: VelocityElement>(
             energy.add_node(m, e.vel[a], va, f.gravity, dt, f.inertia);
         }
         let cols = E::COLS;
-        // Plastic power: Σ_k σ_k · Ē_k v (the dissipation at the optimum).
+        // Plastic power: the dissipation function of the solved strain
+        // rates, Σ_k k·(dᵀĒ_k v + cᵀu_k) (the program's own objective
+        // terms, `k` the point's strength for pressure-dependent
+        // materials). σ·Ēv falls short of it by the interior point's
+        // complementarity zᵀs: that difference is the step's solver gap.
         let mut d = 0.0;
         for k in 0..E::POINTS {
             let (form, scale) = material.point_form(
@@ -241,11 +252,21 @@ fn element_fields<E: VelocityElement>(
             // mean strain rate, Mandel order.
             let weight = area / E::POINTS as f64;
             let mut rate = [0.0; 3];
+            let strength = scale.unwrap_or(1.0);
+            let mut power = 0.0;
+            let mut primal = 0.0;
             for (i, si) in s.iter().enumerate() {
                 let ev = (0..cols).map(|c| ebar[i * cols + c] * v[c]).sum::<f64>();
-                d += si * ev;
+                power += si * ev;
+                primal += strength * form.objective_e[i] * ev;
                 rate[i] = ev / weight;
             }
+            for (a, c) in form.objective.iter().enumerate() {
+                let u = col(ColKey::Aux(e.key, k as u8, a as u8)).map_or(0.0, |j| f.x[j]);
+                primal += strength * c * u;
+            }
+            d += primal;
+            energy.solver_gap += dt * (primal - power);
             stress.push([s[0], s[1], s[2] * std::f64::consts::FRAC_1_SQRT_2]);
             strain_rate.push([rate[0], rate[1], rate[2] * std::f64::consts::FRAC_1_SQRT_2]);
         }

@@ -12,6 +12,7 @@
 mod common;
 
 mod assembly_parts;
+mod at_rest;
 mod cli;
 mod config_scenes;
 mod contact_forces;
