@@ -32,17 +32,23 @@ fn contact_cone(interface: Interface, c: &Contact, touching: bool) -> ContactCon
     }
 }
 
+/// Gaps up to this share of the contact point's coordinates are round-off
+/// and close at rate zero ([`closing_rate`]).
+pub const ROUND_OFF_GAP: f64 = 1e-12;
+
 /// The rate `g/Δt` at which a contact's gap may close in a step of `dt`:
-/// zero for a node that touches ([`Contact::touches`]) or overlaps.
+/// zero for an overlap and for a gap of round-off size (at most
+/// [`ROUND_OFF_GAP`] times the largest coordinate of the contact point).
 ///
-/// A touching node's gap is the cloud's jitter or round-off (1e-6 of a
-/// spacing on a flat surface under a footing), not a distance the node
-/// has to travel: divided by a tiny Δt it let the node run into the body
-/// at any speed, and a quasi-static footing's N_c depended on Δt alone
-/// (−3e-4 at Δt = 1e-15, a failed solve at 1e-25). Taken as closed, the
-/// step's answer is the same for every Δt.
+/// The soil resting on a floor at `y = −3` stands a few ulps (2e-16 …
+/// 1.3e-15) off it; divided by a small Δt that gap let the nodes run into
+/// the floor at any speed, and a quasi-static footing's N_c depended on Δt
+/// alone (−3e-4 at Δt = 1e-15, a failed solve at 1e-25). A real gap — the
+/// lift-off `μ·v·Δt` of a block sliding on Coulomb friction, which the
+/// next step's rate takes back — is many orders above it.
 fn closing_rate(c: &Contact, dt: f64) -> f64 {
-    if c.touches() {
+    let scale = c.point[0].abs().max(c.point[1].abs());
+    if c.gap <= ROUND_OFF_GAP * scale {
         0.0
     } else {
         c.gap / dt

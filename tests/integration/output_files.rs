@@ -88,8 +88,8 @@ fn history_csv_round_trips_exactly() {
         matches!(
             err,
             OutputError::ColumnCount {
-                expected: 35,
-                found: 22,
+                expected: 36,
+                found: 23,
                 ..
             }
         ),

@@ -122,17 +122,24 @@ fn dropped_penetrator_energy_budget_closes_and_it_comes_to_rest() {
             |r, b| r.bodies[b].velocity[1],
             |r, b| r.bodies[b].force[1],
             |r, _| r.dt,
+            |r, _| r.energy.budget.solver_gap,
         ],
     );
     let steps = c[0].len();
     let scale: Vec<f64> = (0..steps)
-        .map(|k| (0..7).map(|i| c[i][k].abs()).sum())
+        .map(|k| (0..7).chain([12]).map(|i| c[i][k].abs()).sum())
         .collect();
     let largest = scale.iter().cloned().fold(0.0, f64::max);
     let (mut worst, mut at_rest): (f64, usize) = (0.0, 0);
     for k in 0..steps {
         let lhs = c[0][k];
-        let rhs = c[1][k] + c[2][k] + c[3][k] + c[4][k] - c[5][k] - c[6][k];
+        let rhs = c[1][k] + c[2][k] + c[3][k] + c[4][k] - c[5][k] - c[6][k] + c[12][k];
+        // Dissipation is never negative; the solver's gap lets energy in.
+        assert!(
+            c[5][k] >= 0.0 && c[6][k] >= 0.0 && c[12][k] >= 0.0,
+            "step {}",
+            k + 1
+        );
         // Relative to the step's own terms; once the body is at rest every
         // term is below 1e-6 of the run's largest step (solver-tolerance
         // noise), and the misfit is measured against that floor instead.

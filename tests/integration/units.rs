@@ -114,8 +114,8 @@ fn bearing_capacity_factor_is_the_same_for_lengths_in_any_unit() {
 fn a_quasi_static_step_gives_the_same_bearing_capacity_for_any_dt() {
     // A quasi-static step is a rate problem: Δt only scales the move that
     // follows. The footing's N_c once depended on it (−3e-4 at Δt = 1e-15,
-    // a failed solve at 1e-25): the jitter-size gaps of the surface nodes
-    // it touches, divided by Δt, let them run into it at any speed.
+    // a failed solve at 1e-25): the round-off gaps (a few ulps) of the soil
+    // resting on the floor, divided by Δt, let it run into it at any speed.
     let mut base = Scene::load(Path::new("tests/scenes/footing_tresca_uniform.toml")).unwrap();
     base.time.steps = 1;
     let factor = |dt: f64| {
