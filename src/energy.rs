@@ -31,7 +31,7 @@ pub struct EnergyBudget {
     pub work_gravity_bodies: f64,
     /// `Δt·(F·V + M_a ω)` of the applied loads on free bodies.
     pub work_applied: f64,
-    /// `Δt·Σ p·V` of prescribed bodies on the soil.
+    /// `Δt·Σ p·V` of prescribed bodies on the soil and on free rigid bodies.
     pub work_driven: f64,
     /// `Δt·D_plastic`.
     pub dissipation_plastic: f64,

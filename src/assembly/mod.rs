@@ -16,10 +16,12 @@
 //! `Ē = ∫ B dΩ` (T3: one constant-stress point). In Clarabel's form
 //! `A x + s = b` the rows read `A = −[G Ē_k, H]`, `b = 0`.
 
+mod body_contact;
 pub mod contact;
 mod element;
 mod material;
 
+pub use body_contact::*;
 pub use contact::*;
 pub use element::*;
 pub use material::*;
@@ -53,6 +55,9 @@ pub enum RowKey {
     Contact(NodeKey, u32, u8),
     /// Straight-edge flux condition of a boundary edge's midside node.
     Flux(NodeKey),
+    /// Block `sub` of the contact of point `feature` of rigid body `a`
+    /// with the surface of rigid body `b` ([`crate::rigid::BodyContact`]).
+    Bodies(u32, u32, u32, u8),
 }
 
 /// A group of consecutive rows forming one cone block.

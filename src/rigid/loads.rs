@@ -3,10 +3,11 @@
 //! energy budget. The forces themselves come from the program's multipliers
 //! ([`crate::assembly::contact`]).
 
-use super::{Contact, Motion, Rigid};
+use super::{BodyContact, Contact, Motion, Rigid};
 use crate::mesh::NodeKey;
 
-/// The force and moment of the soil on a rigid body.
+/// The force and moment of the soil and the other rigid bodies on a rigid
+/// body.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct BodyLoad {
     /// Resultant force.
@@ -29,14 +30,68 @@ pub fn body_loads(contacts: &[Contact], bodies: &[Rigid], p: &[[f64; 2]]) -> Vec
     }
     out
 }
-/// A rigid body's motion over a step and the moment of the soil on it.
+
+/// Adds to `loads` the forces of the contacts between rigid bodies: `p`
+/// on body `a` of each contact (at its point `point_a`), `−p` on body `b`
+/// (at `point_b`). A fixed floor's load then holds the weight of the free
+/// body resting on it.
+pub fn add_body_contact_loads(
+    loads: &mut [BodyLoad],
+    contacts: &[BodyContact],
+    bodies: &[Rigid],
+    p: &[[f64; 2]],
+) {
+    for (c, p) in contacts.iter().zip(p) {
+        for (body, point, sign) in [(c.a, c.point_a, 1.0), (c.b, c.point_b, -1.0)] {
+            let r = &bodies[body as usize];
+            let lever = [point[0] - r.reference[0], point[1] - r.reference[1]];
+            let f = [sign * p[0], sign * p[1]];
+            let l = &mut loads[body as usize];
+            l.force[0] += f[0];
+            l.force[1] += f[1];
+            l.moment += lever[0] * f[1] - lever[1] * f[0];
+        }
+    }
+}
+
+/// Adds the contacts between rigid bodies to a step's energy budget: the
+/// dissipation `−Σ p·(v_a − v_b)` (`v` each body's velocity at its point
+/// of the contact, the gap term `p_n g/Δt` included) and, for a body that
+/// is not free, the power it drives into the other, `−p·v_a` or `+p·v_b`.
+pub fn body_contact_energy(
+    e: &mut crate::energy::EnergyBudget,
+    bodies: &[Rigid],
+    steps: &[BodyStep],
+    contacts: &[BodyContact],
+    p: &[[f64; 2]],
+    dt: f64,
+) {
+    for (c, p) in contacts.iter().zip(p) {
+        let velocity = |body: u32, point: [f64; 2]| {
+            let s = &steps[body as usize];
+            bodies[body as usize].point_velocity(s.velocity, s.omega, point)
+        };
+        let (va, vb) = (velocity(c.a, c.point_a), velocity(c.b, c.point_b));
+        e.dissipation_contact -= dt * (p[0] * (va[0] - vb[0]) + p[1] * (va[1] - vb[1]));
+        if !bodies[c.a as usize].is_free() {
+            e.work_driven -= dt * (p[0] * va[0] + p[1] * va[1]);
+        }
+        if !bodies[c.b as usize].is_free() {
+            e.work_driven += dt * (p[0] * vb[0] + p[1] * vb[1]);
+        }
+    }
+}
+
+/// A rigid body's motion over a step and the moment of the soil and the
+/// other rigid bodies on it.
 #[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct BodyStep {
     /// Velocity (solved for a free body, prescribed otherwise).
     pub velocity: [f64; 2],
     /// Angular velocity.
     pub omega: f64,
-    /// Moment of the soil about the reference point.
+    /// Moment of the soil and the other rigid bodies about the reference
+    /// point.
     pub moment: f64,
 }
 /// Adds the rigid bodies' terms to a step's energy budget: free bodies'

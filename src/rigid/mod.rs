@@ -1,17 +1,19 @@
 //! Rigid bodies: shapes, prescribed and free motion, contact detection, and
 //! what a solved step says of them (loads, energy).
 //!
-//! The bodies' rows and columns in the conic program — contact cones, free
-//! bodies' inertia — are assembled with the rest of the program
+//! The bodies' rows and columns in the conic program — contact cones with
+//! the soil and between rigid bodies, free bodies' inertia — are assembled with the rest of the program
 //! ([`crate::assembly::contact`]).
 
 mod contact;
 mod loads;
 mod motion;
+mod touch;
 
 pub use contact::*;
 pub use loads::*;
 pub use motion::*;
+pub use touch::*;
 
 use crate::scene::{Interface, RigidBody, Shape};
 /// A rigid body during a run.

@@ -1,6 +1,6 @@
 //! The assembly phase: every part's element blocks, the contact cones of
-//! this rank's boundary nodes, the free bodies' terms and (T6, dynamic) the
-//! boundary flux, gathered on rank 0 into one canonical conic program.
+//! this rank's boundary nodes, the free bodies' terms and their contacts
+//! with the other rigid bodies, and (T6, dynamic) the boundary flux, gathered on rank 0 into one canonical conic program.
 
 use super::remesh::Mesh;
 use super::Context;
@@ -8,7 +8,7 @@ use crate::assembly::assemble_contacts;
 use crate::assembly::{assemble_elements, element_objective, ColTerm, PartAssembly, StepParams};
 use crate::parallel;
 use crate::program::ConicProgram;
-use crate::rigid::{detect, Contact};
+use crate::rigid::{detect, detect_bodies, BodyContact, Contact};
 use crate::scene::{ElementKind, Mode};
 use crate::state::State;
 use crate::with_element;
@@ -21,6 +21,8 @@ use rayon::prelude::*;
 pub struct Assembled {
     /// Contact candidates (canonical order).
     pub contacts: Vec<Contact>,
+    /// Contact candidates between rigid bodies (canonical order).
+    pub body_contacts: Vec<BodyContact>,
     /// The gathered program.
     pub program: ConicProgram,
     /// The objective terms that do not come from elements (contacts, free
@@ -59,9 +61,17 @@ pub fn assemble(ctx: &Context, state: &State, mesh: &Mesh, dt: f64, pressure: &[
     let rigid = &state.rigid;
     let contacts = detect(&mesh.boundary, rigid, dt);
     let mut others = vec![assemble_contacts(&contacts, rigid, dt)];
+    let mut body_contacts = Vec::new();
     if ctx.comm.is_root() {
-        // Free bodies' own inertia and load terms: once, not once per rank.
+        // Free bodies' own inertia and load terms and their contacts with
+        // the other rigid bodies: once, not once per rank.
         others.push(crate::assembly::assemble_free_bodies(rigid, dt));
+        body_contacts = detect_bodies(rigid, dt);
+        others.push(crate::assembly::assemble_body_contacts(
+            &body_contacts,
+            rigid,
+            dt,
+        ));
     }
     let fixed: Vec<ColTerm> = others.iter().flat_map(|a| a.cols.iter().copied()).collect();
     assemblies.extend(others);
@@ -92,12 +102,14 @@ pub fn assemble(ctx: &Context, state: &State, mesh: &Mesh, dt: f64, pressure: &[
             contacts.sort_by_key(|c| (c.node, c.body));
             Assembled {
                 contacts,
+                body_contacts,
                 program: ConicProgram::gather(&assemblies),
                 fixed_terms,
             }
         }
         None => Assembled {
             contacts: Vec::new(),
+            body_contacts: Vec::new(),
             program: ConicProgram::gather(&[]),
             fixed_terms: Vec::new(),
         },

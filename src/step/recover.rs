@@ -6,13 +6,15 @@
 use super::assemble::Assembled;
 use super::remesh::Mesh;
 use super::Context;
-use crate::assembly::{body_steps, soil_contact_forces};
+use crate::assembly::{body_contact_forces, body_steps, soil_contact_forces};
 use crate::assembly::{ColKey, MaterialForm, RowKey, VelocityElement, OPS_LEN};
 use crate::energy::EnergyBudget;
 use crate::mesh::Element;
 use crate::mesh::NodeKey;
 use crate::parallel;
-use crate::rigid::{body_energy, body_loads, BodyStep};
+use crate::rigid::{
+    add_body_contact_loads, body_contact_energy, body_energy, body_loads, BodyStep,
+};
 use crate::scene::Mode;
 use crate::solve::{Accuracy, Solution};
 use crate::state::State;
@@ -29,7 +31,7 @@ pub struct StepResult {
     pub stress: Vec<[f64; 3]>,
     /// Plastic dissipation per element (power).
     pub dissipation: Vec<f64>,
-    /// Force of the soil on each rigid body.
+    /// Force of the soil and the other rigid bodies on each rigid body.
     pub forces: Vec<[f64; 2]>,
     /// Per rigid body: velocity, angular velocity and moment of the soil
     /// (free bodies: solved; prescribed: as driven).
@@ -117,7 +119,9 @@ pub fn extract(
         with_element!(scene.mesh.element, element_fields(&fields, &mesh.elements));
     let bodies = body_steps(&state.rigid, &|k| col(k).map(|j| sol.x[j]));
     let p_soil = soil_contact_forces(&asm.contacts, &state.rigid, dt, &z_of);
-    let loads = body_loads(&asm.contacts, &state.rigid, &p_soil);
+    let mut loads = body_loads(&asm.contacts, &state.rigid, &p_soil);
+    let p_bodies = body_contact_forces(&asm.body_contacts, &state.rigid, dt, &z_of);
+    add_body_contact_loads(&mut loads, &asm.body_contacts, &state.rigid, &p_bodies);
     let forces: Vec<[f64; 2]> = loads.iter().map(|l| l.force).collect();
     let bodies: Vec<BodyStep> = bodies
         .into_iter()
@@ -139,6 +143,14 @@ pub fn extract(
                 .zip(col(ColKey::Vel(id, 1)))
                 .map(|(a, b)| [sol.x[a], sol.x[b]])
         },
+        dt,
+    );
+    body_contact_energy(
+        &mut energy,
+        &state.rigid,
+        &bodies,
+        &asm.body_contacts,
+        &p_bodies,
         dt,
     );
     // P holds M/Δt on the velocity columns.

@@ -12,6 +12,7 @@
 mod common;
 
 mod assembly_parts;
+mod body_contact;
 mod cli;
 mod config_scenes;
 mod contact_forces;
