@@ -262,7 +262,7 @@ impl Checker<'_> {
                             o.name,
                             num(common)
                         ),
-                        "place it clear of the other rigid bodies: rigid bodies touch the soil, not each other",
+                        "place it clear of the other rigid bodies: it meets them at their surfaces, from outside",
                     );
                     return;
                 }

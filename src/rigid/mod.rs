@@ -26,7 +26,8 @@ pub struct Rigid {
     /// Velocity: prescribed for the coming step, or (free body) the
     /// velocity at the end of the last step.
     pub velocity: [f64; 2],
-    /// Interface with the soil.
+    /// Interface with the soil; also the law of a free body's contact with
+    /// this body when it is not free ([`crate::assembly::body_contact_cone`]).
     pub interface: Interface,
     /// Accumulated displacement (of the reference point).
     pub displacement: [f64; 2],
