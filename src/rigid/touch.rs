@@ -196,7 +196,8 @@ mod tests {
     use crate::scene::RigidBody;
 
     fn body(text: &str) -> Rigid {
-        let b: RigidBody = toml::from_str(text).expect("rigid body");
+        let text = format!("{text}\ninterface = \"smooth\"");
+        let b: RigidBody = toml::from_str(&text).expect("rigid body");
         Rigid::new(&b, [0.0, -9.81], 0.01)
     }
 
