@@ -12,9 +12,11 @@ use std::path::{Path, PathBuf};
 const SCENE: &str = "tests/scenes/free_block_floor.toml";
 const STACK: &str = "tests/scenes/free_stack.toml";
 
-fn run(scene: &str, parts: usize) -> PathBuf {
+/// A run of `scene` on `parts` parts into a directory of its own (`tag`:
+/// which test runs it, as tests run at once).
+fn run(scene: &str, tag: &str, parts: usize) -> PathBuf {
     let name = Path::new(scene).file_stem().unwrap().to_string_lossy();
-    let out = fresh_dir("body_contact", &format!("{name}_p{parts}"));
+    let out = fresh_dir("body_contact", &format!("{name}_{tag}_p{parts}"));
     run_binary(Path::new(scene), &out, parts);
     out
 }
@@ -34,7 +36,7 @@ fn a_free_block_lands_and_rests_on_a_fixed_floor() {
         panic!("{SCENE}: the floor is not a rectangle")
     };
     let weight = block.mass.unwrap() * -scene.gravity[1];
-    let dir = run(SCENE, 1);
+    let dir = run(SCENE, "rest", 1);
     let h = read_history(&dir.join("history.csv"));
     let (b, f) = (h.body("block").unwrap(), h.body("floor").unwrap());
     assert_eq!(h.records.len(), scene.time.steps);
@@ -118,7 +120,7 @@ fn a_free_pipe_rests_on_a_free_block() {
     else {
         panic!("{STACK}: floor and block must be rectangles")
     };
-    let dir = run(STACK, 1);
+    let dir = run(STACK, "rest", 1);
     let h = read_history(&dir.join("history.csv"));
     let (b, p, f) = (
         h.body("block").unwrap(),
@@ -179,7 +181,7 @@ fn bodies_in_contact_are_the_same_for_one_to_three_parts() {
 }
 
 fn same_for_one_to_three_parts(scene: &str) {
-    let one = run(scene, 1);
+    let one = run(scene, "parts", 1);
     let names = |d: &Path| {
         let mut v: Vec<String> = std::fs::read_dir(d)
             .unwrap()
@@ -190,7 +192,7 @@ fn same_for_one_to_three_parts(scene: &str) {
         v
     };
     for parts in [2, 3] {
-        let other = run(scene, parts);
+        let other = run(scene, "parts", parts);
         assert_eq!(names(&one), names(&other), "file sets differ");
         for n in names(&one) {
             assert_same_bytes(&one.join(&n), &other.join(&n));
