@@ -1,7 +1,9 @@
 //! Materials as the assembly sees them: a dissipation form and a density.
 
 use crate::scene::{Material, Model, NonAssociated};
-use pfem_kernels::{DissipationForm, DruckerPrager, MohrCoulomb, TrescaCutoff, YieldCone, D2};
+use pfem_kernels::{
+    DissipationForm, DruckerPrager, MohrCoulomb, TrescaCutoff, YieldCone, D2, SIN_PHI_ELIMINATED,
+};
 use std::borrow::Cow;
 
 /// What the assembly needs of a material.
@@ -26,6 +28,20 @@ pub struct MaterialForm {
     pub pressure_dependent: Option<(f64, f64, f64)>,
     /// Plastic shear strain over which ψ falls linearly to 0, if it does.
     pub dilatancy_strain: Option<f64>,
+    /// Whether its stress points tie the volumetric rate to an auxiliary
+    /// by a small angle, `ε̇v = sin(angle)·u` with
+    /// `0 < sin(angle) <` [`SIN_PHI_ELIMINATED`] ([`near_tresca`]): the
+    /// near-Tresca forms of [`MohrCoulomb`] and of the cut-off
+    /// ([`TrescaCutoff::with_opening`]), which Clarabel solves only
+    /// without its own equilibration ([`crate::program::ConicProgram::equilibrate`]).
+    pub near_tresca: bool,
+}
+
+/// Whether a form at friction or dilation angle `angle` (radians) keeps
+/// the auxiliary of a near-Tresca cone: `0 < sin(angle) <` [`SIN_PHI_ELIMINATED`].
+pub fn near_tresca(angle: f64) -> bool {
+    let s = angle.sin();
+    s > 0.0 && s < SIN_PHI_ELIMINATED
 }
 
 /// Davis's reduction for non-associated flow (dilation angle ψ < φ):
@@ -60,9 +76,14 @@ pub fn yield_cone(m: &Material) -> Box<dyn YieldCone<D2>> {
 /// The flow form of cohesion 1 of a pressure-iteration stress point with
 /// dilation angle ψ: the ψ-cone, or at ψ = 0 Tresca's cylinder, capped by
 /// the cohesionless tension cut-off `p ≤ 0` where φ > 0 (see
-/// [`MaterialForm::pressure_dependent`]).
-fn unit_flow_form(phi: f64, psi: f64) -> DissipationForm {
-    if psi > 0.0 {
+/// [`MaterialForm::pressure_dependent`]). A ψ that falls with the plastic
+/// strain (`falling`) keeps the eliminated ψ-cone at every ψ > 0: it is
+/// near 0 only in the steps round γ_c, and a run's stress points keep one
+/// form of the ψ-cone.
+fn unit_flow_form(phi: f64, psi: f64, falling: bool) -> DissipationForm {
+    if psi > 0.0 && falling {
+        MohrCoulomb::new(1.0, psi).eliminated_form()
+    } else if psi > 0.0 {
         MohrCoulomb::new(1.0, psi).dissipation_form()
     } else if phi > 0.0 {
         TrescaCutoff::new(1.0, 0.0).dissipation_form()
@@ -77,18 +98,26 @@ impl MaterialForm {
         if m.nonassociated == NonAssociated::PressureIteration {
             let phi = m.friction_angle.to_radians();
             let psi = m.dilation_angle.map_or(0.0, f64::to_radians);
+            let falling = m.dilatancy_strain.is_some();
+            // The ψ-cone near ψ = 0, or the cohesive cut-off near φ = 0.
+            let cut_off = (psi == 0.0 || falling) && m.cohesion > 0.0 && near_tresca(phi);
             return Self {
-                dissipation: unit_flow_form(phi, psi),
+                dissipation: unit_flow_form(phi, psi, falling),
                 density: m.density,
                 pressure_dependent: Some((m.cohesion, phi, psi)),
                 dilatancy_strain: m.dilatancy_strain,
+                near_tresca: (!falling && near_tresca(psi)) || cut_off,
             };
         }
+        let phi = m.friction_angle.to_radians();
+        let psi = m.dilation_angle.map_or(phi, f64::to_radians);
+        let near = m.model == Model::MohrCoulomb && near_tresca(davis(m.cohesion, phi, psi).1);
         Self {
             dissipation: yield_cone(m).dissipation_form(),
             density: m.density,
             pressure_dependent: None,
             dilatancy_strain: None,
+            near_tresca: near,
         }
     }
 
@@ -114,12 +143,16 @@ impl MaterialForm {
         if psi == 0.0 && phi > 0.0 && c > 0.0 {
             // The cut-off's p_t·ε̇v does not scale with k: the point's own form.
             let k = self.strength_with(p, 0.0).unwrap_or(0.0);
-            let form = TrescaCutoff::new(k, c / phi.tan()).dissipation_form();
-            return (Cow::Owned(form), None);
+            let mut cone = TrescaCutoff::new(k, c / phi.tan());
+            if near_tresca(phi) {
+                // The opening's objective a·p_t = c·cosφ, not c·cotφ.
+                cone = cone.with_opening(phi.sin());
+            }
+            return (Cow::Owned(cone.dissipation_form()), None);
         }
         match self.dilatancy_strain {
             Some(_) => (
-                Cow::Owned(unit_flow_form(phi, psi)),
+                Cow::Owned(unit_flow_form(phi, psi, true)),
                 self.strength_with(p, psi),
             ),
             None => (Cow::Borrowed(&self.dissipation), self.strength(p)),

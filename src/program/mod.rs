@@ -39,6 +39,13 @@ pub struct ConicProgram {
     pub cols: Vec<ColKey>,
     /// Row groups in row order.
     pub groups: Vec<GroupRows>,
+    /// Whether Clarabel equilibrates the program (its Ruiz scaling, on top
+    /// of [`crate::solve::Scaling`]): not where a near-Tresca stress point
+    /// ties its volumetric rate to an auxiliary by `sinφ` ≪ 1
+    /// ([`crate::assembly::MaterialForm::near_tresca`]). Measured on a
+    /// footing, such rows with equilibration stall or fail for
+    /// 1e-5° ≲ φ ≲ 1e-2°, and without it solve fully from 1e-7° to 5°.
+    pub equilibrate: bool,
 }
 
 fn class(c: &ConeKind) -> u8 {
@@ -138,6 +145,7 @@ impl ConicProgram {
             cones,
             cols,
             groups,
+            equilibrate: true,
         }
     }
 
@@ -183,6 +191,7 @@ impl ConicProgram {
             && self.cones == o.cones
             && self.cols == o.cols
             && self.groups == o.groups
+            && self.equilibrate == o.equilibrate
     }
 }
 

@@ -139,6 +139,7 @@ impl ProgramSolver {
             .iterative_refinement_enable(settings.refines(mode))
             // Data updates (`update_q`) need the problem as given.
             .presolve_enable(false)
+            .equilibrate_enable(prog.equilibrate)
             .build()
             .map_err(|e| SolveError::BadInput(e.to_string()))?;
         let cones: Vec<_> = prog.cones.iter().map(make_cone).collect();
@@ -247,6 +248,7 @@ mod tests {
                 cone: ConeKind::Nonnegative(1),
                 row: 0,
             }],
+            equilibrate: true,
         }
     }
 

@@ -256,6 +256,7 @@ mod tests {
                     row: 1,
                 },
             ],
+            equilibrate: true,
         }
     }
 

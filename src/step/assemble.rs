@@ -90,9 +90,11 @@ pub fn assemble(ctx: &Context, state: &State, mesh: &Mesh, dt: f64, pressure: &[
             // The program is canonical whatever the order of the blocks;
             // contacts are put in canonical order here.
             contacts.sort_by_key(|c| (c.node, c.body));
+            let mut program = ConicProgram::gather(&assemblies);
+            program.equilibrate = !forms.iter().any(|f| f.near_tresca);
             Assembled {
                 contacts,
-                program: ConicProgram::gather(&assemblies),
+                program,
                 fixed_terms,
             }
         }

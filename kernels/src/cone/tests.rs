@@ -297,6 +297,88 @@ fn mohr_coulomb_dissipation() {
     }
 }
 
+/// Below [`SIN_PHI_ELIMINATED`] the form keeps its auxiliary and every
+/// coefficient stays of the order of `c` (none grows as `1/φ`); points on
+/// the yield surface map onto the cone's boundary, and the dissipation at
+/// the maximising stress equals `σ:ε̇`, down to φ = 1e-9 rad. The shared
+/// checks' apex regime, whose maximising stress is `c·cotφ`, is run from
+/// φ = 1e-3 on, where σ:ε̇ still holds 12 digits; below, rates on the
+/// boundary of the normal cone at mean stresses of the order of `c`.
+#[test]
+fn mohr_coulomb_small_friction_keeps_its_auxiliary() {
+    let mut rng = Lcg::new(60);
+    for (phi, seed) in [(1e-9, 61), (1e-6, 62), (1e-3, 63), (0.09, 64)] {
+        let mc = MohrCoulomb::new(C, phi);
+        let form = mc.dissipation_form();
+        assert_eq!(form.n_aux, 1);
+        assert_eq!(
+            form.cones,
+            vec![ConeKind::Zero(1), ConeKind::SecondOrder(3)]
+        );
+        assert_eq!(form.h[0], -phi.sin());
+        let largest = form
+            .objective
+            .iter()
+            .chain(&form.objective_e)
+            .chain(&form.g)
+            .chain(&form.h)
+            .fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!(largest <= C.max(SQRT_2), "largest coefficient {largest}");
+        check_stress_form::<D2, _>(&mc, &[-1.0, -1.0, 0.0], seed);
+        if phi >= 1e-3 {
+            let r0 = SQRT_2 * C * phi.cos();
+            check_deviatoric_cone::<D2, _>(&mc, r0, phi.sin() / SQRT_2, SQRT_2, seed + 10);
+            continue;
+        }
+        let (sn, cs) = phi.sin_cos();
+        for _ in 0..20 {
+            // The flow rule's rate ε̇v = sinφ·‖(ε̇x − ε̇y, γ̇)‖, built so
+            // that ε̇v = ε̇x + ε̇y is exact in floating point (ε̇y ≈ −ε̇x).
+            let a = rng.uniform(0.2, 1.0);
+            let ey = -a + sn * 2.0 * a * rng.uniform(1.1, 3.0);
+            let (ev, x) = (a + ey, a - ey);
+            let gm = ((ev / sn).powi(2) - x * x).sqrt();
+            let e = [a, ey, gm / SQRT_2];
+            let g = x.hypot(SQRT_2 * e[2]);
+            // On the surface at mean stress pm: radius c·cosφ − pm·sinφ.
+            let pm = rng.uniform(-5.0, 1.0) * C;
+            let r = C * cs - pm * sn;
+            let sig = [pm + r * x / g, pm - r * x / g, SQRT_2 * r * gm / g];
+            check_dissipation::<D2, _>(&mc, &[-1.0, -1.0, 0.0], &e, &[g], &sig, &mut rng);
+        }
+    }
+    // From the threshold on the auxiliary is eliminated, as before.
+    let at = SIN_PHI_ELIMINATED.asin();
+    assert_eq!(MohrCoulomb::new(C, at).dissipation_form().n_aux, 0);
+    assert_eq!(
+        MohrCoulomb::new(C, at).dissipation_form(),
+        MohrCoulomb::new(C, at).eliminated_form()
+    );
+}
+
+/// As φ → 0 the near-Tresca form tends to Tresca's entry by entry (the
+/// coefficients differ by `sinφ` and `1 − cosφ`), and at φ = 0 it is
+/// Tresca's form bit for bit.
+#[test]
+fn mohr_coulomb_small_friction_form_tends_to_tresca() {
+    let tresca = MohrCoulomb::tresca(C).dissipation_form();
+    assert_eq!(MohrCoulomb::new(C, 0.0).dissipation_form(), tresca);
+    for phi in [1e-9, 1e-6, 1e-3] {
+        let form = MohrCoulomb::new(C, phi).dissipation_form();
+        let entries = |f: &DissipationForm| {
+            let mut v = f.objective.clone();
+            v.extend(&f.objective_e);
+            v.extend(&f.g);
+            v.extend(&f.h);
+            v
+        };
+        assert_eq!(form.cones, tresca.cones);
+        for (a, b) in entries(&form).iter().zip(entries(&tresca)) {
+            assert!((a - b).abs() <= C * phi, "φ = {phi}: {a} vs {b}");
+        }
+    }
+}
+
 #[test]
 fn tresca_dissipation_closed_form() {
     let t = MohrCoulomb::tresca(C);
@@ -359,6 +441,68 @@ fn tresca_cutoff_dissipation() {
             // compaction is not admitted
             let shut = [e[0] - 0.5 * ev - 0.3, e[1] - 0.5 * ev - 0.3, e[2]];
             assert_eq!(cone.dissipation(&shut), f64::INFINITY);
+        }
+    }
+}
+
+/// The cut-off with its opening rate as an auxiliary (`ε̇v = a·w`):
+/// the same stress form; at an isochoric rate (any mean stress below the
+/// cut-off) and at an opening rate (at the cut-off), the optimal `(t, w)`
+/// lie in the cone with `cᵀu = D(e)`, and the multipliers built from the
+/// maximising stress lie in the dual cone, satisfy `Hᵀz = c`, are
+/// complementary and map back to that stress. No coefficient is `p_t`.
+#[test]
+fn tresca_cutoff_with_opening() {
+    let mut rng = Lcg::new(55);
+    // p_t = c·cotφ at small φ with a = sinφ, and a moderate case.
+    for (pt, a) in [(C / 1e-6f64.tan(), 1e-6f64.sin()), (0.8, 0.3)] {
+        let plain = TrescaCutoff::new(C, pt);
+        let cone = plain.with_opening(a);
+        assert_eq!(cone.stress_form(), plain.stress_form());
+        let form = cone.dissipation_form();
+        assert_eq!(form.n_aux, 2);
+        assert_eq!(form.rows(), 5);
+        assert!(form.objective_e.iter().all(|&d| d == 0.0));
+        assert_close(form.objective[1], a * pt, 1e-15);
+        for trial in 0..20 {
+            let (x, gm) = (rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0));
+            let ev = if trial % 2 == 0 {
+                0.0
+            } else {
+                rng.uniform(0.1, 2.0)
+            };
+            let e = [0.5 * (ev + x), 0.5 * (ev - x), gm / SQRT_2];
+            let g = x.hypot(gm);
+            let u = [g, ev / a];
+            let dis = cone.dissipation(&e);
+            assert_close(dis, C * g + pt * ev, 1e-14);
+            let s = rows(&form, 3, &e, &u);
+            let scale = 1.0 + dis.abs();
+            assert!(min_margin(&form.cones, &s) > -1e-12 * scale);
+            let obj = form.objective[0] * u[0] + form.objective[1] * u[1];
+            assert_close(obj, dis, 1e-12);
+            let pm = if ev == 0.0 {
+                pt - rng.uniform(0.0, 3.0)
+            } else {
+                pt
+            };
+            let sig = [pm + C * x / g, pm - C * x / g, SQRT_2 * C * gm / g];
+            let dot: f64 = sig.iter().zip(&e).map(|(a, b)| a * b).sum();
+            assert_close(dot, dis, 1e-9);
+            // σ = −Gᵀz: z₀ = −σm, (z₃, z₄) = −((σx − σy)/2, τ); Hᵀz = c
+            // gives z₂ = k and z₁ = a(p_t − σm).
+            let z = [-pm, a * (pt - pm), C, -C * x / g, -C * gm / g];
+            let hz = |j: usize| (0..5).map(|r| form.h[r * 2 + j] * z[r]).sum::<f64>();
+            assert_close(hz(0), form.objective[0], 1e-12);
+            assert_close(hz(1), form.objective[1], 1e-12);
+            assert!(z[1] >= 0.0 && ConeKind::SecondOrder(3).margin(&z[2..]) > -1e-12);
+            let comp: f64 = z.iter().zip(&s).map(|(a, b)| a * b).sum();
+            assert!(comp.abs() < 1e-9 * scale, "zᵀs = {comp:e}");
+            let mut back = [0.0; 3];
+            stress_from_multipliers::<D2>(&form, &z, &mut back);
+            for (b, t) in back.iter().zip(&sig) {
+                assert!((b - t).abs() <= 1e-12 * t.abs().max(1.0), "{b} vs {t}");
+            }
         }
     }
 }
