@@ -277,6 +277,50 @@ mod tests {
         }
     }
 
+    /// The near-Tresca forms, and with them `near_tresca` (Clarabel's
+    /// equilibration off), are those of angles with 0 < sin < 0.1: an
+    /// associated or Davis-reduced cone, a constant ψ-cone, the cohesive
+    /// ψ = 0 cut-off (its opening an auxiliary, no coefficient c·cotφ);
+    /// not Tresca, not the angles of the existing scenes (≥ 18.7°).
+    #[test]
+    fn near_tresca_forms_are_those_of_small_angles() {
+        let m = |model, phi: f64, psi: Option<f64>, pi: bool| Material {
+            name: "soil".into(),
+            model,
+            cohesion: 2.0,
+            friction_angle: phi,
+            dilation_angle: psi,
+            nonassociated: if pi {
+                NonAssociated::PressureIteration
+            } else {
+                NonAssociated::Davis
+            },
+            dilatancy_strain: None,
+            density: 1.0,
+        };
+        let near = |x: Material| MaterialForm::new(&x).near_tresca;
+        assert!(!near(m(Model::Tresca, 0.0, None, false)));
+        assert!(near(m(Model::MohrCoulomb, 1e-5, None, false)));
+        assert!(near(m(Model::MohrCoulomb, 5.0, Some(0.0), false)));
+        assert!(near(m(Model::MohrCoulomb, 30.0, Some(1e-4), true)));
+        assert!(near(m(Model::MohrCoulomb, 1e-5, Some(0.0), true)));
+        for phi in [5.8, 18.7, 19.8, 30.0] {
+            assert!(!near(m(Model::MohrCoulomb, phi, None, false)), "φ = {phi}");
+            assert!(
+                !near(m(Model::MohrCoulomb, phi, Some(0.0), true)),
+                "φ = {phi}"
+            );
+        }
+        assert!(!near(m(Model::MohrCoulomb, 19.8, Some(0.0), false)));
+        let phi = 1e-5f64.to_radians();
+        let clay = MaterialForm::new(&m(Model::MohrCoulomb, 1e-5, Some(0.0), true));
+        let (form, _) = clay.point_form(-3.0, 0.0);
+        let k = 2.0 * phi.cos() + 3.0 * phi.sin();
+        let cone = TrescaCutoff::new(k, 2.0 / phi.tan()).with_opening(phi.sin());
+        assert_eq!(*form, cone.dissipation_form());
+        assert!(form.objective.iter().all(|&c| c <= k));
+    }
+
     #[test]
     fn davis_reduction_matches_its_formula_and_limits() {
         let (phi, psi) = (30f64.to_radians(), 0.0);

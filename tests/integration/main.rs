@@ -23,5 +23,6 @@ mod partition_mesh;
 mod parts_dynamic;
 mod penetration;
 mod resume;
+mod small_friction;
 mod step_size;
 mod units;
