@@ -45,6 +45,8 @@ pub struct ConicProgram {
     /// ([`crate::assembly::MaterialForm::near_tresca`]). Measured on a
     /// footing, such rows with equilibration stall or fail for
     /// 1e-5° ≲ φ ≲ 1e-2°, and without it solve fully from 1e-7° to 5°.
+    /// An unequilibrated program is also refined unless the scene sets
+    /// `solver.refinement` ([`crate::solve::ProgramSolver::new`]).
     pub equilibrate: bool,
 }
 

@@ -136,7 +136,11 @@ impl ProgramSolver {
             .tol_ktratio(tol.sqrt().min(1e-4))
             .direct_solve_method(method.to_string())
             .max_threads(settings.threads)
-            .iterative_refinement_enable(settings.refines(mode))
+            // Unequilibrated near-Tresca rows meet the KKT regularisation
+            // (1e-8) at the tolerance: refined unless the scene says not.
+            .iterative_refinement_enable(
+                settings.refines(mode) || (!prog.equilibrate && settings.refinement.is_none()),
+            )
             // Data updates (`update_q`) need the problem as given.
             .presolve_enable(false)
             .equilibrate_enable(prog.equilibrate)
