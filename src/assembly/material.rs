@@ -1,7 +1,9 @@
 //! Materials as the assembly sees them: a dissipation form and a density.
 
 use crate::scene::{Material, Model, NonAssociated};
-use pfem_kernels::{DissipationForm, DruckerPrager, MohrCoulomb, TrescaCutoff, YieldCone, D2};
+use pfem_kernels::{
+    DissipationForm, DruckerPrager, MohrCoulomb, TrescaCutoff, YieldCone, D2, SIN_PHI_ELIMINATED,
+};
 use std::borrow::Cow;
 
 /// What the assembly needs of a material.
@@ -26,6 +28,20 @@ pub struct MaterialForm {
     pub pressure_dependent: Option<(f64, f64, f64)>,
     /// Plastic shear strain over which ψ falls linearly to 0, if it does.
     pub dilatancy_strain: Option<f64>,
+    /// Whether its stress points tie the volumetric rate to an auxiliary
+    /// by a small angle, `ε̇v = sin(angle)·u` with
+    /// `0 < sin(angle) <` [`SIN_PHI_ELIMINATED`] ([`near_tresca`]): the
+    /// near-Tresca forms of [`MohrCoulomb`] and of the cut-off
+    /// ([`TrescaCutoff::with_opening`]), which Clarabel solves only
+    /// without its own equilibration ([`crate::program::ConicProgram::equilibrate`]).
+    pub near_tresca: bool,
+}
+
+/// Whether a form at friction or dilation angle `angle` (radians) keeps
+/// the auxiliary of a near-Tresca cone: `0 < sin(angle) <` [`SIN_PHI_ELIMINATED`].
+pub fn near_tresca(angle: f64) -> bool {
+    let s = angle.sin();
+    s > 0.0 && s < SIN_PHI_ELIMINATED
 }
 
 /// Davis's reduction for non-associated flow (dilation angle ψ < φ):
@@ -60,9 +76,14 @@ pub fn yield_cone(m: &Material) -> Box<dyn YieldCone<D2>> {
 /// The flow form of cohesion 1 of a pressure-iteration stress point with
 /// dilation angle ψ: the ψ-cone, or at ψ = 0 Tresca's cylinder, capped by
 /// the cohesionless tension cut-off `p ≤ 0` where φ > 0 (see
-/// [`MaterialForm::pressure_dependent`]).
-fn unit_flow_form(phi: f64, psi: f64) -> DissipationForm {
-    if psi > 0.0 {
+/// [`MaterialForm::pressure_dependent`]). A ψ that falls with the plastic
+/// strain (`falling`) keeps the eliminated ψ-cone at every ψ > 0: it is
+/// near 0 only in the steps round γ_c, and a run's stress points keep one
+/// form of the ψ-cone.
+fn unit_flow_form(phi: f64, psi: f64, falling: bool) -> DissipationForm {
+    if psi > 0.0 && falling {
+        MohrCoulomb::new(1.0, psi).eliminated_form()
+    } else if psi > 0.0 {
         MohrCoulomb::new(1.0, psi).dissipation_form()
     } else if phi > 0.0 {
         TrescaCutoff::new(1.0, 0.0).dissipation_form()
@@ -77,18 +98,26 @@ impl MaterialForm {
         if m.nonassociated == NonAssociated::PressureIteration {
             let phi = m.friction_angle.to_radians();
             let psi = m.dilation_angle.map_or(0.0, f64::to_radians);
+            let falling = m.dilatancy_strain.is_some();
+            // The ψ-cone near ψ = 0, or the cohesive cut-off near φ = 0.
+            let cut_off = (psi == 0.0 || falling) && m.cohesion > 0.0 && near_tresca(phi);
             return Self {
-                dissipation: unit_flow_form(phi, psi),
+                dissipation: unit_flow_form(phi, psi, falling),
                 density: m.density,
                 pressure_dependent: Some((m.cohesion, phi, psi)),
                 dilatancy_strain: m.dilatancy_strain,
+                near_tresca: (!falling && near_tresca(psi)) || cut_off,
             };
         }
+        let phi = m.friction_angle.to_radians();
+        let psi = m.dilation_angle.map_or(phi, f64::to_radians);
+        let near = m.model == Model::MohrCoulomb && near_tresca(davis(m.cohesion, phi, psi).1);
         Self {
             dissipation: yield_cone(m).dissipation_form(),
             density: m.density,
             pressure_dependent: None,
             dilatancy_strain: None,
+            near_tresca: near,
         }
     }
 
@@ -114,12 +143,16 @@ impl MaterialForm {
         if psi == 0.0 && phi > 0.0 && c > 0.0 {
             // The cut-off's p_t·ε̇v does not scale with k: the point's own form.
             let k = self.strength_with(p, 0.0).unwrap_or(0.0);
-            let form = TrescaCutoff::new(k, c / phi.tan()).dissipation_form();
-            return (Cow::Owned(form), None);
+            let mut cone = TrescaCutoff::new(k, c / phi.tan());
+            if near_tresca(phi) {
+                // The opening's objective a·p_t = c·cosφ, not c·cotφ.
+                cone = cone.with_opening(phi.sin());
+            }
+            return (Cow::Owned(cone.dissipation_form()), None);
         }
         match self.dilatancy_strain {
             Some(_) => (
-                Cow::Owned(unit_flow_form(phi, psi)),
+                Cow::Owned(unit_flow_form(phi, psi, true)),
                 self.strength_with(p, psi),
             ),
             None => (Cow::Borrowed(&self.dissipation), self.strength(p)),
@@ -242,6 +275,50 @@ mod tests {
             assert_eq!(*form, MohrCoulomb::tresca(1.0).dissipation_form());
             assert_eq!(scale, Some(2.0));
         }
+    }
+
+    /// The near-Tresca forms, and with them `near_tresca` (Clarabel's
+    /// equilibration off), are those of angles with 0 < sin < 0.1: an
+    /// associated or Davis-reduced cone, a constant ψ-cone, the cohesive
+    /// ψ = 0 cut-off (its opening an auxiliary, no coefficient c·cotφ);
+    /// not Tresca, not the angles of the existing scenes (≥ 18.7°).
+    #[test]
+    fn near_tresca_forms_are_those_of_small_angles() {
+        let m = |model, phi: f64, psi: Option<f64>, pi: bool| Material {
+            name: "soil".into(),
+            model,
+            cohesion: 2.0,
+            friction_angle: phi,
+            dilation_angle: psi,
+            nonassociated: if pi {
+                NonAssociated::PressureIteration
+            } else {
+                NonAssociated::Davis
+            },
+            dilatancy_strain: None,
+            density: 1.0,
+        };
+        let near = |x: Material| MaterialForm::new(&x).near_tresca;
+        assert!(!near(m(Model::Tresca, 0.0, None, false)));
+        assert!(near(m(Model::MohrCoulomb, 1e-5, None, false)));
+        assert!(near(m(Model::MohrCoulomb, 5.0, Some(0.0), false)));
+        assert!(near(m(Model::MohrCoulomb, 30.0, Some(1e-4), true)));
+        assert!(near(m(Model::MohrCoulomb, 1e-5, Some(0.0), true)));
+        for phi in [5.8, 18.7, 19.8, 30.0] {
+            assert!(!near(m(Model::MohrCoulomb, phi, None, false)), "φ = {phi}");
+            assert!(
+                !near(m(Model::MohrCoulomb, phi, Some(0.0), true)),
+                "φ = {phi}"
+            );
+        }
+        assert!(!near(m(Model::MohrCoulomb, 19.8, Some(0.0), false)));
+        let phi = 1e-5f64.to_radians();
+        let clay = MaterialForm::new(&m(Model::MohrCoulomb, 1e-5, Some(0.0), true));
+        let (form, _) = clay.point_form(-3.0, 0.0);
+        let k = 2.0 * phi.cos() + 3.0 * phi.sin();
+        let cone = TrescaCutoff::new(k, 2.0 / phi.tan()).with_opening(phi.sin());
+        assert_eq!(*form, cone.dissipation_form());
+        assert!(form.objective.iter().all(|&c| c <= k));
     }
 
     #[test]
