@@ -5,21 +5,43 @@ use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-/// Runs `pfem run file` and classifies how it ended.
+/// How a case calls `pfem run` besides its scene.
+pub(super) struct Call<'a> {
+    /// `--out` or `--resume`.
+    pub(super) flag: &'a str,
+    /// The directory it names.
+    pub(super) out: &'a Path,
+    /// Whether `--overwrite` is passed.
+    pub(super) overwrite: bool,
+    /// `--parts`, when given.
+    pub(super) parts: Option<usize>,
+}
+
+/// Runs `pfem run file` and classifies how it ended. A refusal is located
+/// when its message names the key (or flag), the scene file or the
+/// directory, and a fix; whether it left the directory as it was is
+/// judged apart ([`super::dirs::judge`]).
 pub(super) fn run_case(
     args: &Args,
     pfem_bin: &Path,
     file: &Path,
-    out: &Path,
+    call: &Call,
 ) -> Result<Ended, pfem::Error> {
+    let out = call.out;
     let start = Instant::now();
-    let mut child = Command::new(pfem_bin)
-        .arg("run")
+    let mut cmd = Command::new(pfem_bin);
+    cmd.arg("run")
         .arg(file)
-        .arg("--out")
+        .arg(call.flag)
         .arg(out)
-        .arg("--quiet")
-        .arg("--overwrite")
+        .arg("--quiet");
+    if call.overwrite {
+        cmd.arg("--overwrite");
+    }
+    if let Some(p) = call.parts {
+        cmd.arg("--parts").arg(p.to_string());
+    }
+    let mut child = cmd
         .arg("--memory-gib")
         .arg(args.memory_gib.to_string())
         .arg("--disk-gib")
@@ -88,6 +110,7 @@ pub(super) fn run_case(
         .unwrap_or_default()
         .to_string();
     let file_name = file.display().to_string();
+    let dir_name = out.display().to_string();
     let outcome = if hung {
         Outcome::Hang
     } else if err.contains("panicked") || exit == Some(101) {
@@ -108,9 +131,8 @@ pub(super) fn run_case(
                     .unwrap_or_default();
                 if !key.is_empty()
                     && !key.contains(' ')
-                    && err.contains(&file_name)
+                    && (err.contains(&file_name) || err.contains(&dir_name))
                     && err.contains("fix:")
-                    && !out.exists()
                 {
                     Outcome::Refused
                 } else {
@@ -129,6 +151,40 @@ pub(super) fn run_case(
         peak_kib,
         message: first,
     })
+}
+
+/// Where the run of `file` at `--parts 3` into `out3` (which does not
+/// exist) differs from the finished run in `out`: its exit, history.csv or
+/// summary.json bytes. `None` when they are the same.
+pub(super) fn parts_differ(
+    args: &Args,
+    pfem_bin: &Path,
+    file: &Path,
+    out: &Path,
+    out3: &Path,
+) -> Result<Option<String>, pfem::Error> {
+    let call = Call {
+        flag: "--out",
+        out: out3,
+        overwrite: false,
+        parts: Some(3),
+    };
+    let ended = run_case(args, pfem_bin, file, &call)?;
+    if ended.outcome != Outcome::Ran {
+        return Ok(Some(format!(
+            "--parts 3: {} ({})",
+            ended.outcome.name(),
+            ended.message
+        )));
+    }
+    for name in ["history.csv", "summary.json"] {
+        if std::fs::read(out.join(name)).ok() != std::fs::read(out3.join(name)).ok() {
+            return Ok(Some(format!(
+                "{name} differs between --parts 1 and --parts 3"
+            )));
+        }
+    }
+    Ok(None)
 }
 
 /// Whether summary.json and history.csv in `out` hold only finite numbers

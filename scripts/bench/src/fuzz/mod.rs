@@ -24,11 +24,14 @@
 //! case's seconds to OUT/fuzz.png.
 
 mod case;
+mod classes;
+mod dirs;
 mod mutate;
 mod report;
 
 use crate::common::{create_dir, io_err, write_file};
-use case::run_case;
+use case::{parts_differ, run_case, Call};
+use dirs::{DirState, EarlierRuns};
 use mutate::{mutate, Rng};
 use report::report;
 use std::path::{Path, PathBuf};
@@ -58,19 +61,70 @@ pub struct Args {
     /// Most steps a case runs (larger `time.steps` are cut to this).
     #[arg(long, default_value_t = 2)]
     pub steps: i64,
+    /// Share of the layered cases that ran whose scene is run again at
+    /// `--parts 3` and compared byte for byte with its `--parts 1` run.
+    #[arg(long, default_value_t = 0.25)]
+    pub parts_share: f64,
     /// The pfem binary (default: the one next to this pfem-bench).
     #[arg(long)]
     pub pfem: Option<PathBuf>,
     /// Valid scenes to mutate.
     #[arg(long, num_args = 1.., default_values = [
-        "tests/scenes/footing_small.toml",
+        "tests/scenes/footing_tiny.toml",
         "tests/scenes/column_tiny.toml",
         "tests/scenes/dropped_small.toml",
         "tests/scenes/dyn_sliding_block.toml",
         "tests/scenes/table_footing.toml",
         "tests/scenes/footing_adaptive_small.toml",
+        "tests/scenes/layered_footing.toml",
+        "tests/scenes/layered_column.toml",
+        "tests/scenes/pipe_tiny.toml",
     ])]
     pub scenes: Vec<PathBuf>,
+}
+
+/// What a case does to its base scene.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+enum Class {
+    /// One to three random mutations.
+    Mutation,
+    /// A soil body split into two or three layers, and up to one random
+    /// mutation.
+    Layered,
+    /// Extreme interface friction on the moving rigid bodies, and a
+    /// random mutation a quarter of the time.
+    Friction,
+    /// The whole scene at length scale 10^k, and a random mutation a
+    /// quarter of the time.
+    Scale,
+}
+
+impl Class {
+    /// Every class, in the order of the report.
+    const ALL: [Class; 4] = [
+        Class::Mutation,
+        Class::Layered,
+        Class::Friction,
+        Class::Scale,
+    ];
+
+    fn draw(rng: &mut Rng) -> Class {
+        match rng.below(20) {
+            0..=8 => Class::Mutation,
+            9..=12 => Class::Layered,
+            13..=15 => Class::Friction,
+            _ => Class::Scale,
+        }
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            Class::Mutation => "mutation",
+            Class::Layered => "layered",
+            Class::Friction => "friction",
+            Class::Scale => "length scale",
+        }
+    }
 }
 
 /// How a case ended.
@@ -93,6 +147,13 @@ enum Outcome {
     Unlocated,
     /// Exit 0 with NaN, inf or null in an output.
     NonFinite,
+    /// A layered scene whose `--parts 3` run differs from its `--parts 1`
+    /// run (exit, history.csv or summary.json).
+    PartsDiffer,
+    /// A refusal that changed the output directory, a run that went ahead
+    /// where the directory must be refused, or an `--overwrite` that lost a
+    /// user's file.
+    DirRule,
 }
 
 impl Outcome {
@@ -110,6 +171,8 @@ impl Outcome {
             Outcome::Hang => "hang",
             Outcome::Unlocated => "unlocated message",
             Outcome::NonFinite => "non-finite output",
+            Outcome::PartsDiffer => "differs with --parts",
+            Outcome::DirRule => "output-directory rule broken",
         }
     }
 }
@@ -124,12 +187,19 @@ struct Ended {
     message: String,
 }
 
-/// One case: which scene, what was done to it, how its run ended.
+/// One case: which scene, what was done to it and to its output
+/// directory, how its run ended.
 struct Case {
     index: u64,
+    class: Class,
     base: String,
+    state: DirState,
+    overwrite: bool,
     mutations: Vec<String>,
     ended: Ended,
+    /// Whether its `--parts 3` run was compared (and matched when the
+    /// outcome is not [`Outcome::PartsDiffer`]).
+    parts_compared: bool,
 }
 
 /// Runs the fuzzer; see the module docs.
@@ -160,52 +230,159 @@ pub fn run(args: &Args, out: &Path) -> Result<(), pfem::Error> {
         let stem = p.file_stem().and_then(|s| s.to_str()).unwrap_or("scene");
         bases.push((stem.to_string(), table));
     }
+    let mut earlier = EarlierRuns::new(dir.join("earlier"))?;
     let mut cases = Vec::new();
     let started = Instant::now();
     for k in 0..args.cases {
         let mut rng = Rng(args.seed.wrapping_mul(0x1000_0000_01B3) ^ k);
-        let (stem, base) = &bases[rng.below(bases.len())];
-        let mut scene = Value::Table(base.clone());
-        let mut mutations = Vec::new();
-        for _ in 0..1 + rng.below(3) {
-            mutations.push(mutate(&mut scene, &mut rng));
-        }
-        cap_steps(&mut scene, args.steps);
-        let case_dir = dir.join("case");
-        if case_dir.exists() {
-            std::fs::remove_dir_all(&case_dir).map_err(io_err(&case_dir))?;
-        }
-        create_dir(&case_dir)?;
-        let file = case_dir.join(format!("{stem}_{k}.toml"));
-        let text = toml::to_string(&scene).unwrap_or_default();
-        write_file(&file, &text)?;
-        let ended = run_case(args, &pfem_bin, &file, &case_dir.join("out"))?;
-        if ended.outcome.failed() {
-            write_file(&failures.join(file.file_name().unwrap_or_default()), &text)?;
+        let case = one_case(args, &pfem_bin, &dir, &bases, &mut earlier, k, &mut rng)?;
+        if case.ended.outcome.failed() {
             eprintln!(
-                "case {k} ({stem}): {} — {}\n  {}",
-                ended.outcome.name(),
-                mutations.join("; "),
-                ended.message
+                "case {k} ({}, {}, {}): {} — {}\n  {}",
+                case.class.name(),
+                case.base,
+                case.state.name(),
+                case.ended.outcome.name(),
+                case.mutations.join("; "),
+                case.ended.message
             );
         }
-        let case = Case {
-            index: k,
-            base: stem.clone(),
-            mutations,
-            ended,
-        };
         if (k + 1) % 100 == 0 {
             eprintln!("{} cases, {:.0} s", k + 1, started.elapsed().as_secs_f64());
         }
         cases.push(case);
     }
     let _ = std::fs::remove_dir_all(dir.join("case"));
-    report(args, out, &cases)
+    let _ = std::fs::remove_dir_all(dir.join("earlier"));
+    report(args, out, &cases, started.elapsed().as_secs_f64())
+}
+
+/// Draws case `k` from `rng`, writes its scene, puts its output directory
+/// into its state, runs it (at `--parts 3` too for a sampled layered case
+/// that ran) and judges how it ended; a failed case's scene is kept under
+/// `dir/failures/`.
+fn one_case(
+    args: &Args,
+    pfem_bin: &Path,
+    dir: &Path,
+    bases: &[(String, toml::Table)],
+    earlier: &mut EarlierRuns,
+    k: u64,
+    rng: &mut Rng,
+) -> Result<Case, pfem::Error> {
+    let class = Class::draw(rng);
+    let (state, overwrite) = DirState::draw(rng);
+    let eligible: Vec<usize> = (0..bases.len())
+        .filter(|&i| class != Class::Friction || has_moving_rigid_body(&bases[i].1))
+        .collect();
+    let pick = if eligible.is_empty() {
+        rng.below(bases.len())
+    } else {
+        eligible[rng.below(eligible.len())]
+    };
+    let (stem, base) = &bases[pick];
+    let mut scene = Value::Table(base.clone());
+    let mut mutations = Vec::new();
+    let extra = match class {
+        Class::Mutation if state == DirState::Absent => 1 + rng.below(3),
+        Class::Mutation => rng.below(4),
+        Class::Layered => {
+            for _ in 0..1 + usize::from(rng.below(3) == 0) {
+                mutations.push(classes::split_layer(&mut scene, rng));
+            }
+            rng.below(2)
+        }
+        Class::Friction | Class::Scale => {
+            mutations.push(if class == Class::Friction {
+                classes::friction(&mut scene, rng)
+            } else {
+                classes::scale(&mut scene, rng)
+            });
+            usize::from(rng.below(4) == 0)
+        }
+    };
+    for _ in 0..extra {
+        mutations.push(mutate(&mut scene, rng));
+    }
+    cap_steps(&mut scene, args.steps);
+    let run = if state.needs_earlier_run() {
+        Some(earlier.get(args, pfem_bin, stem, base)?)
+    } else {
+        None
+    };
+    if let (DirState::ShortResume, Some((_, done))) = (state, &run) {
+        if let Some(Value::Table(t)) = scene.get_mut("time") {
+            let steps = done.saturating_sub(1) as i64;
+            t.insert("steps".into(), Value::Integer(steps));
+            mutations.push(format!("time.steps = {steps} after {done} recorded"));
+        }
+    }
+    let layered = class == Class::Layered || base_is_layered(base);
+    let compare = layered && rng.unit() < args.parts_share;
+    let case_dir = dir.join("case");
+    if case_dir.exists() {
+        std::fs::remove_dir_all(&case_dir).map_err(io_err(&case_dir))?;
+    }
+    create_dir(&case_dir)?;
+    let file = case_dir.join(format!("{stem}_{k}.toml"));
+    let text = toml::to_string(&scene).unwrap_or_default();
+    write_file(&file, &text)?;
+    let out = case_dir.join("out");
+    dirs::prepare(state, &out, run.as_ref().map(|r| r.0.as_path()))?;
+    let before = dirs::snapshot(&out);
+    let call = Call {
+        flag: state.flag(),
+        out: &out,
+        overwrite,
+        parts: layered.then_some(1),
+    };
+    let mut ended = run_case(args, pfem_bin, &file, &call)?;
+    if !ended.outcome.failed() {
+        if let Some(broken) = dirs::judge(state, overwrite, ended.exit, &before, &out) {
+            ended.outcome = Outcome::DirRule;
+            ended.message = broken;
+        }
+    }
+    let parts_compared = compare && ended.outcome == Outcome::Ran;
+    if parts_compared {
+        if let Some(diff) = parts_differ(args, pfem_bin, &file, &out, &case_dir.join("out3"))? {
+            ended.outcome = Outcome::PartsDiffer;
+            ended.message = diff;
+        }
+    }
+    if ended.outcome.failed() {
+        let name = file.file_name().unwrap_or_default();
+        write_file(&dir.join("failures").join(name), &text)?;
+    }
+    Ok(Case {
+        index: k,
+        class,
+        base: stem.clone(),
+        state,
+        overwrite,
+        mutations,
+        ended,
+        parts_compared,
+    })
+}
+
+/// Whether a base scene has a rigid body that moves (the friction class
+/// varies the interfaces of footings, pipes and penetrators).
+fn has_moving_rigid_body(base: &toml::Table) -> bool {
+    base.get("rigid_bodies")
+        .and_then(Value::as_array)
+        .is_some_and(|a| a.iter().any(classes::moves))
+}
+
+/// Whether a base scene has two or more soil bodies (layers).
+fn base_is_layered(base: &toml::Table) -> bool {
+    base.get("bodies")
+        .and_then(Value::as_array)
+        .is_some_and(|a| a.len() > 1)
 }
 
 /// `time.steps` cut to `cap` when it is an integer above it.
-fn cap_steps(scene: &mut Value, cap: i64) {
+pub(super) fn cap_steps(scene: &mut Value, cap: i64) {
     if let Some(Value::Integer(n)) = scene.get_mut("time").and_then(|t| t.get_mut("steps")) {
         if *n > cap {
             *n = cap;
