@@ -282,8 +282,19 @@ pub(super) fn friction(scene: &mut Value, rng: &mut Rng) -> String {
 /// rotational inertia × s⁴).
 pub(super) fn scale(scene: &mut Value, rng: &mut Rng) -> String {
     let k = rng.below(37) as i32 - 18;
-    let s = 10f64.powi(k);
     let similar = rng.below(2) == 0;
+    scale_by(scene, k, similar);
+    if similar {
+        format!("lengths × 1e{k}, similar (cohesion × 1e{})", 2 * k)
+    } else {
+        format!("lengths × 1e{k}, cohesion unchanged")
+    }
+}
+
+/// The scene at length scale `10^k` ([`scale`]), similar or with the
+/// cohesion unchanged.
+pub(super) fn scale_by(scene: &mut Value, k: i32, similar: bool) {
+    let s = 10f64.powi(k);
     if let Some(t) = scene.as_table_mut() {
         scale_key(t, "gravity", s);
     }
@@ -328,10 +339,5 @@ pub(super) fn scale(scene: &mut Value, rng: &mut Rng) -> String {
         for m in tables_of(scene, "materials") {
             scale_key(m, "cohesion", s * s);
         }
-    }
-    if similar {
-        format!("lengths × 1e{k}, similar (cohesion × 1e{})", 2 * k)
-    } else {
-        format!("lengths × 1e{k}, cohesion unchanged")
     }
 }

@@ -1,33 +1,69 @@
 //! `pfem-bench fuzz`: a seeded semantic fuzzer of scenes.
 //!
-//! Each case takes one of the small valid scenes (one of them adaptive), parses it into a TOML
-//! tree and applies one to three mutations drawn from a seeded splitmix64
-//! stream: a number replaced by an edge value (0, −0, ±tiny, ±huge, NaN,
-//! ±inf, a power of ten times the value, its negative), an array grown,
-//! shrunk or emptied, a value of another type, a key removed, added or
-//! misspelt, a shape moved, scaled, turned inside out or replaced by a
-//! polygon of its corners in another order, a body, rigid body or material
-//! duplicated or removed, an enum string changed. The mutant is written
-//! out and run as `pfem run` under an address-space limit and a memory
-//! budget (`--memory-gib`), its steps capped. Every case must end with
+//! Each case takes one of the small valid scenes (a footing, its
+//! velocity-table and adaptive variants, a footing on two layers, a column,
+//! a column of three layers, a dropped penetrator, a sliding block, a pipe),
+//! parses it into a TOML tree and changes it by one class of change, drawn
+//! from a seeded splitmix64 stream:
+//!
+//! - mutation: one to three of a number replaced by an edge value (0, −0,
+//!   ±tiny, ±huge, NaN, ±inf, a power of ten times the value, its
+//!   negative), an array grown, shrunk or emptied, a value of another type,
+//!   a key removed, added or misspelt, a shape moved, scaled, turned inside
+//!   out or replaced by a polygon of its corners in another order, a body,
+//!   rigid body or material duplicated or removed, an enum string changed;
+//! - layered: a soil body split at a random height into two layers that
+//!   share the edge (a third of the time twice: three layers), each with
+//!   the body's material or another, its spacing or another; and up to one
+//!   mutation;
+//! - friction: the interface of the moving rigid bodies (footing, pipe,
+//!   penetrator; a third of the time every rigid body) set to Coulomb
+//!   friction with μ log-uniform in 1e-15 … 1e15 or an edge value (0,
+//!   1e-30, 1e-15, 1e-6, 1, 1e7, 1e15); a mutation a quarter of the time;
+//! - length scale: every length, velocity and the gravity times 10^k, k in
+//!   −18 … 18, with the cohesion unchanged or the scene kept similar
+//!   (cohesion × s², masses, forces, moments scaled alike); a mutation a
+//!   quarter of the time.
+//!
+//! Its output directory is put, before the run, in one of the states
+//! absent, empty, holding an earlier finished run of the base scene (run
+//! once, copied) with a user's notes beside it, holding a user's files (one
+//! of them a `history.csv` that is not pfem's), a regular file, or the
+//! earlier run resumed (`--resume`) by a scene of fewer steps than it
+//! recorded; half of the fresh runs pass `--overwrite`. The mutant is
+//! written out and run as `pfem run` under an address-space limit and a
+//! memory budget (`--memory-gib`), its steps capped. Every case must end
+//! with
 //!
 //! - exit 0 and finite outputs (summary.json and history.csv hold no NaN,
 //!   inf or null), or
-//! - exit 2 with a located message (`error: KEY: …`, the file, a fix), or
+//! - exit 2 with a located message (`error: KEY: …`, the file or the
+//!   directory, a fix) and every file under the output path as it was
+//!   (length and checksum; an absent path stays absent), or
 //! - exit 1 with a message naming the step that failed;
 //!
-//! anything else — a panic, an abort, a signal, a hang past `--hang-s`, an
-//! unlocated message, a non-finite output — is a failure, and its scene is
-//! kept under OUT/fuzz/failures/ to reproduce it. The table (cases, exits
-//! by code, failures by kind, slowest case, peak memory) goes to
-//! OUT/fuzz.md, one row per case to OUT/fuzz.csv, and a chart of each
-//! case's seconds to OUT/fuzz.png.
+//! and the output directory's rules must hold: an earlier run or a user's
+//! files without `--overwrite`, a regular file and a short resume are
+//! refused; with `--overwrite` the user's files that are not pfem's
+//! survive byte for byte whatever the exit. A layered case (a split body,
+//! or a base of several bodies) runs at `--parts 1`, and a share
+//! (`--parts-share`) of those that ran run again at `--parts 3`: history.csv
+//! and summary.json must be the same bytes. Anything else — a panic, an
+//! abort, a signal, a hang past `--hang-s`, an unlocated message, a
+//! non-finite output, a difference with the part count, a broken
+//! output-directory rule — is a failure, and its scene is kept under
+//! OUT/fuzz/failures/ to reproduce it. The tables (outcomes by class and by
+//! output-directory state, exits by code, parts comparisons, slowest case,
+//! peak memory, seconds) go to OUT/fuzz.md, one row per case to
+//! OUT/fuzz.csv, and a chart of each case's seconds to OUT/fuzz.png.
 
 mod case;
 mod classes;
 mod dirs;
 mod mutate;
 mod report;
+#[cfg(test)]
+mod tests;
 
 use crate::common::{create_dir, io_err, write_file};
 use case::{parts_differ, run_case, Call};
