@@ -127,7 +127,7 @@ fn five_hundred_mutated_scenes_end_in_a_result_or_a_located_refusal() {
     let number_after = |r: &csv::StringRecord, key: &str| -> Option<f64> {
         let rest = &r[mutations][r[mutations].find(key)? + key.len()..];
         let end = rest
-            .find(|c: char| c == ',' || c == ' ' || c == ';')
+            .find([',', ' ', ';'])
             .unwrap_or(rest.len());
         rest[..end].parse().ok()
     };
