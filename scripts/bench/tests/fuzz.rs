@@ -126,9 +126,7 @@ fn five_hundred_mutated_scenes_end_in_a_result_or_a_located_refusal() {
     // The extremes of the length scale and of the friction run too.
     let number_after = |r: &csv::StringRecord, key: &str| -> Option<f64> {
         let rest = &r[mutations][r[mutations].find(key)? + key.len()..];
-        let end = rest
-            .find([',', ' ', ';'])
-            .unwrap_or(rest.len());
+        let end = rest.find([',', ' ', ';']).unwrap_or(rest.len());
         rest[..end].parse().ok()
     };
     let ran_with = |key: &str, keep: &dyn Fn(f64) -> bool| {
