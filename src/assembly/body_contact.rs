@@ -7,7 +7,7 @@
 //! step beside the free bodies' own terms (rank 0, not once per part), and
 //! their keys ([`RowKey::Bodies`]) put them in a canonical order.
 
-use super::{ColKey, PartAssembly, RowKey};
+use super::{closing_rate, contact_multipliers, ColKey, PartAssembly, RowKey};
 use crate::rigid::{effective_interface, BodyContact, Rigid};
 use crate::scene::Interface;
 use pfem_kernels::{contact_force, contact_rows, ContactCone, ContactRows, D2};
@@ -40,11 +40,12 @@ pub fn body_contact_cone(bodies: &[Rigid], c: &BodyContact) -> ContactCone {
 
 /// The kernel rows of a contact between rigid bodies, `s = G (v_a − v_b) +
 /// g/Δt ∈ K`, with a non-free body's velocity moved into the constant
-/// (`h ± G V`); a free body's stays an unknown. An overlap enters with a
-/// zero gap rate, as a soil contact's does.
+/// (`h ± G V`); a free body's stays an unknown. An overlap or a gap of
+/// round-off size enters with a zero gap rate, as a soil contact's does
+/// ([`closing_rate`]).
 fn rows_of(c: &BodyContact, bodies: &[Rigid], dt: f64) -> ContactRows {
     let t = c.tangent();
-    let rate = c.gap.max(0.0) / dt;
+    let rate = closing_rate(c.gap, c.point_a, dt);
     let mut rows = contact_rows::<D2>(body_contact_cone(bodies, c), &c.normal, &t, rate);
     for (body, sign) in [(c.a, 1.0), (c.b, -1.0)] {
         let r = &bodies[body as usize];
@@ -114,11 +115,7 @@ pub fn body_contact_forces(
     let mut out = Vec::with_capacity(contacts.len());
     for c in contacts {
         let rows = rows_of(c, bodies, dt);
-        let mut z = Vec::with_capacity(rows.rows);
-        for sub in 0..rows.n_cones {
-            z.extend(z_of(RowKey::Bodies(c.a, c.b, c.feature, sub as u8)).unwrap_or_default());
-        }
-        z.resize(rows.rows, 0.0);
+        let z = contact_multipliers(&rows, |sub| RowKey::Bodies(c.a, c.b, c.feature, sub), z_of);
         let mut p = [0.0; 2];
         contact_force::<D2>(&rows, &z, &mut p);
         out.push(p);

@@ -45,14 +45,42 @@ pub const ROUND_OFF_GAP: f64 = 1e-12;
 /// the floor at any speed, and a quasi-static footing's N_c depended on Δt
 /// alone (−3e-4 at Δt = 1e-15, a failed solve at 1e-25). A real gap — the
 /// lift-off `μ·v·Δt` of a block sliding on Coulomb friction, which the
-/// next step's rate takes back — is many orders above it.
-fn closing_rate(c: &Contact, dt: f64) -> f64 {
-    let scale = c.point[0].abs().max(c.point[1].abs());
-    if c.gap <= ROUND_OFF_GAP * scale {
+/// next step's rate takes back — is many orders above it. The same rule
+/// serves contacts between rigid bodies (`point` one body's point of it).
+pub fn closing_rate(gap: f64, point: [f64; 2], dt: f64) -> f64 {
+    let scale = point[0].abs().max(point[1].abs());
+    if gap <= ROUND_OFF_GAP * scale {
         0.0
     } else {
-        c.gap / dt
+        gap / dt
     }
+}
+
+/// The multipliers of a contact's cone blocks in row order (`key(sub)` the
+/// key of block `sub`; a block absent from the program reads as zeros).
+pub fn contact_multipliers(
+    rows: &ContactRows,
+    key: impl Fn(u8) -> RowKey,
+    z_of: &dyn Fn(RowKey) -> Option<Vec<f64>>,
+) -> Vec<f64> {
+    let mut z = Vec::with_capacity(rows.rows);
+    for sub in 0..rows.n_cones {
+        z.extend(z_of(key(sub as u8)).unwrap_or_default());
+    }
+    z.resize(rows.rows, 0.0);
+    z
+}
+
+/// The kernel rows of a contact with its body at rest: `s = G Δv + H u +
+/// g/Δt`, `h` the gap rate alone.
+fn kernel_rows(c: &Contact, b: &Rigid, dt: f64) -> ContactRows {
+    let law = contact_cone(b.interface, c, c.touches());
+    contact_rows::<D2>(
+        law,
+        &c.normal,
+        &c.tangent(),
+        closing_rate(c.gap, c.point, dt),
+    )
 }
 
 /// The kernel rows of a contact on the soil velocity (`h' = h − G V` for
@@ -65,10 +93,7 @@ fn closing_rate(c: &Contact, dt: f64) -> f64 {
 /// sagitta of a straight soil edge against a curved body (the midside node
 /// of a chord of a circle), which no velocity can remove.
 fn rows_of(c: &Contact, b: &Rigid, dt: f64) -> ContactRows {
-    let t = c.tangent();
-    let rate = closing_rate(c, dt);
-    let law = contact_cone(b.interface, c, c.touches());
-    let mut rows = contact_rows::<D2>(law, &c.normal, &t, rate);
+    let mut rows = kernel_rows(c, b, dt);
     if b.is_free() {
         return rows;
     }
@@ -215,11 +240,7 @@ pub fn soil_contact_forces(
     let mut out = Vec::with_capacity(contacts.len());
     for c in contacts {
         let rows = rows_of(c, &bodies[c.body as usize], dt);
-        let mut z = Vec::with_capacity(rows.rows);
-        for sub in 0..rows.n_cones {
-            z.extend(z_of(RowKey::Contact(c.node, c.body, sub as u8)).unwrap_or_default());
-        }
-        z.resize(rows.rows, 0.0);
+        let z = contact_multipliers(&rows, |sub| RowKey::Contact(c.node, c.body, sub), z_of);
         let mut p = [0.0; 2];
         contact_force::<D2>(&rows, &z, &mut p);
         out.push(p);
@@ -265,14 +286,8 @@ pub fn contact_dissipation(
 ) -> f64 {
     let mut total = 0.0;
     for c in contacts {
-        let body = &bodies[c.body as usize];
-        let law = contact_cone(body.interface, c, c.touches());
-        let rows = contact_rows::<D2>(law, &c.normal, &c.tangent(), closing_rate(c, dt));
-        let mut z = Vec::with_capacity(rows.rows);
-        for sub in 0..rows.n_cones {
-            z.extend(z_of(RowKey::Contact(c.node, c.body, sub as u8)).unwrap_or_default());
-        }
-        z.resize(rows.rows, 0.0);
+        let rows = kernel_rows(c, &bodies[c.body as usize], dt);
+        let z = contact_multipliers(&rows, |sub| RowKey::Contact(c.node, c.body, sub), z_of);
         let gap: f64 = z.iter().zip(&rows.h[..rows.rows]).map(|(z, h)| z * h).sum();
         let u = if rows.n_aux > 0 {
             x(ColKey::ContactAux(c.node, c.body, 0)).unwrap_or(0.0)
