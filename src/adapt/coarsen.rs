@@ -60,7 +60,9 @@ pub fn quiet(n: usize, tris: &[[u64; 3]], eta: &[f64]) -> Vec<bool> {
 /// adapted step ([`Particles::quiet`], true where none has looked: the
 /// mechanism has left it at two looks running, so a transient one — a
 /// step whose flow gathers for a moment in a few elements — takes no
-/// resolution away from where the flow returns), and
+/// resolution away from where the flow returns), it is not among the
+/// first `judged` particles (those this adapted step's first coarsening
+/// has judged already, which stay: see `adapt_step`), and
 /// every edge from it is shorter than [`OVER_RESOLVED`] times its nominal
 /// spacing; of two neighbours only the
 /// newer goes in one call (newest first), so the cloud thins by at most
@@ -72,7 +74,7 @@ pub fn quiet(n: usize, tris: &[[u64; 3]], eta: &[f64]) -> Vec<bool> {
 /// adapted step. What a removed particle carried — its plastic strain,
 /// lagged mean stress — goes with it: it lies in a rigid or quiet zone,
 /// where neither changes.
-pub fn coarsen(p: &mut Particles, tris: &[[u64; 3]], eta: &[f64]) -> Vec<bool> {
+pub fn coarsen(p: &mut Particles, tris: &[[u64; 3]], eta: &[f64], judged: usize) -> Vec<bool> {
     if tris.is_empty() || eta.len() != tris.len() {
         return vec![true; p.len()];
     }
@@ -80,6 +82,9 @@ pub fn coarsen(p: &mut Particles, tris: &[[u64; 3]], eta: &[f64]) -> Vec<bool> {
     let mut removable = quiet(n, tris, eta);
     for (r, &before) in removable.iter_mut().zip(&p.quiet) {
         *r &= before;
+    }
+    for r in removable.iter_mut().take(judged) {
+        *r = false;
     }
     for [a, b] in boundary_edges(tris) {
         removable[a as usize] = false;

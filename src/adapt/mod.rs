@@ -29,7 +29,10 @@
 //!   nominal spacing go, one of any two neighbours at a time — if they
 //!   were quiet in the last adapted step's final solve too
 //!   (`Particles::quiet`, set at the end of every adapted step), so that
-//!   one step's transient mechanism thins nothing. Quiet elements are
+//!   one step's transient mechanism thins nothing. A particle that solve
+//!   looked at is judged at the step's first cycle only; later cycles
+//!   remove only what the step itself inserted, so that cycles re-solving
+//!   one instant do not compound one look's verdict. Quiet elements are
 //!   never marked, so refining and coarsening touch different particles.
 //! - [`transfer`]: a new particle takes the mean of its edge's ends —
 //!   velocity, lagged mean stress, plastic strain — and a yardstick bounded
@@ -139,6 +142,21 @@ fn adapt_step(
         .collect();
     // The indicator of the final solve, where the loop has it already.
     let mut final_eta = None;
+    // The particles the last adapted step's final solve looked at: the
+    // first `looked` (insertion appends and removal keeps the order), all
+    // of the cloud but at step 1, which always adapts and where none has
+    // been looked at. Coarsening judges them once per adapted step, at its
+    // first cycle: the cycles re-solve one instant, and judging them again
+    // at each would compound one look's verdict (a re-solve whose flow
+    // gathers in a few elements thinned the cone's cloud by half in four
+    // cycles). What this step inserted goes by this step's solves, at any
+    // cycle, as on the first adapted step.
+    let mut looked = if state.step > 0 {
+        state.particles.len()
+    } else {
+        0
+    };
+    let mut judged = 0;
     for _ in 0..adapt.cycles {
         let Some((measure, eta)) = measured(state, &solved, &body_sine) else {
             break;
@@ -161,7 +179,9 @@ fn adapt_step(
             ctx.scene.mesh.jitter,
             dynamic,
         );
-        let keep = coarsen(&mut state.particles, tris, &eta);
+        let keep = coarsen(&mut state.particles, tris, &eta, judged);
+        looked = keep[..looked].iter().filter(|&&k| k).count();
+        judged = looked;
         let removed = keep.iter().filter(|&&k| !k).count();
         if added + removed == 0 {
             final_eta = Some(eta);

@@ -185,22 +185,29 @@ fn lattice(h: f64) -> (Particles, Vec<[u64; 3]>) {
     (p, tris)
 }
 
-#[test]
-fn coarsening_thins_quiet_over_resolved_interior_particles_only() {
-    let (mut p, tris) = lattice(1.0);
-    let before = p.pos.clone();
-    // The elements left of x = 0.5 are active, the rest quiet.
-    let eta: Vec<f64> = tris
-        .iter()
+/// An indicator on `tris` under which the elements left of x = 0.5 are
+/// active and the rest quiet.
+fn left_active(p: &Particles, tris: &[[u64; 3]]) -> Vec<f64> {
+    tris.iter()
         .map(|t| {
-            if before[t[0] as usize][0] < 0.5 {
+            if p.pos[t[0] as usize][0] < 0.5 {
                 1.0
             } else {
                 0.0
             }
         })
-        .collect();
-    let removed = coarsen(&mut p, &tris, &eta).iter().filter(|&&k| !k).count();
+        .collect()
+}
+
+#[test]
+fn coarsening_thins_quiet_over_resolved_interior_particles_only() {
+    let (mut p, tris) = lattice(1.0);
+    let before = p.pos.clone();
+    let eta = left_active(&p, &tris);
+    let removed = coarsen(&mut p, &tris, &eta, 0)
+        .iter()
+        .filter(|&&k| !k)
+        .count();
     assert!(removed > 0);
     assert_eq!(p.len(), 81 - removed);
     assert!(p.id.iter().enumerate().all(|(k, id)| id.0 == k as u64));
@@ -241,7 +248,7 @@ fn coarsening_keeps_what_the_last_adapted_step_found_active() {
     for (q, x) in p.quiet.iter_mut().zip(&before) {
         *q = x[0] < 1.0;
     }
-    let keep = coarsen(&mut p, &tris, &eta);
+    let keep = coarsen(&mut p, &tris, &eta, 0);
     let gone: Vec<[f64; 2]> = before
         .iter()
         .zip(&keep)
@@ -253,8 +260,28 @@ fn coarsening_keeps_what_the_last_adapted_step_found_active() {
     assert!(gone.iter().all(|g| g[0] < 1.0), "{gone:?}");
     // With both looks quiet the right half thins as well.
     let (mut q, tris) = lattice(1.0);
-    let keep = coarsen(&mut q, &tris, &eta);
+    let keep = coarsen(&mut q, &tris, &eta, 0);
     assert!(before.iter().zip(&keep).any(|(x, &k)| !k && x[0] > 1.0));
+}
+
+#[test]
+fn coarsening_leaves_the_particles_already_judged() {
+    let (p, tris) = lattice(1.0);
+    let eta = left_active(&p, &tris);
+    let unjudged = coarsen(&mut p.clone(), &tris, &eta, 0);
+    let judged = 45;
+    // Without the guard some of the first 45 would go.
+    assert!(unjudged[..judged].iter().any(|&k| !k));
+    let mut q = p.clone();
+    let keep = coarsen(&mut q, &tris, &eta, judged);
+    assert!(keep[..judged].iter().all(|&k| k));
+    // Removal runs newest first, so beyond them it decides as before.
+    assert_eq!(keep[judged..], unjudged[judged..]);
+    assert!(keep[judged..].iter().any(|&k| !k));
+    assert_eq!(q.len(), keep.iter().filter(|&&k| k).count());
+    // All judged: nothing goes.
+    let mut r = p.clone();
+    assert!(coarsen(&mut r, &tris, &eta, p.len()).iter().all(|&k| k));
 }
 
 #[test]
@@ -264,7 +291,7 @@ fn coarsening_keeps_a_cloud_at_its_nominal_spacing() {
         .into_iter()
         .chain([1.0])
         .collect::<Vec<_>>();
-    assert!(coarsen(&mut p, &tris, &eta).iter().all(|&k| k));
+    assert!(coarsen(&mut p, &tris, &eta, 0).iter().all(|&k| k));
     assert_eq!(p.len(), 81);
 }
 

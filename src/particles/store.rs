@@ -54,7 +54,8 @@ pub struct Particles {
     /// inserted since —, so that within one adapted step coarsening reads
     /// that step's solves alone. Coarsening removes a particle only where
     /// it is quiet at two looks running, so one step's transient mechanism
-    /// does not strip the resolution the flow returns to (docs/design.md
+    /// does not strip the resolution the flow returns to, and judges a
+    /// particle a look has seen once per adapted step (docs/design.md
     /// §11, item 8).
     pub quiet: Vec<bool>,
 }

@@ -418,17 +418,26 @@ fn free_body_out_of_contact_follows_newton() {
     }
 }
 
-/// A footing pushed 0.24·B from a uniform cloud with `[adapt]` every second
-/// step (tests/scenes/footing_penetration_adaptive_small.toml): some cycle
-/// removes particles (the zones the mechanism left, quiet at two adapted
-/// steps running), the area changes by
+/// A footing pushed 0.32·B from a uniform cloud with `[adapt]` every second
+/// step (tests/scenes/footing_penetration_adaptive_small.toml, 16 steps
+/// instead of its 12: the zones the mechanism left are quiet at two
+/// adapted steps running, and each step's first cycle judges them, from
+/// step 13 here): some cycle removes particles, the area changes by
 /// at most 0.5 %, and the run — its refined and coarsened clouds, adapt.csv
 /// and history.csv — is the same bytes on 2 parts as on 1.
 #[test]
 fn adaptive_penetration_coarsens_behind_the_mechanism_and_keeps_its_area() {
-    let scene = "tests/scenes/footing_penetration_adaptive_small.toml";
-    let one = run(scene, "adaptive1", 1);
-    let two = run(scene, "adaptive2", 2);
+    let mut s = Scene::load(Path::new(
+        "tests/scenes/footing_penetration_adaptive_small.toml",
+    ))
+    .unwrap();
+    s.time.steps = 16;
+    let run = |name: &str, parts: usize| {
+        let out = fresh_dir("penetration", name);
+        run_in_process(&s, &out, parts);
+        out
+    };
+    let (one, two) = (run("adaptive1", 1), run("adaptive2", 2));
     for file in ["adapt.csv", "history.csv", "summary.json"] {
         assert_eq!(
             std::fs::read(one.join(file)).unwrap(),
