@@ -1,7 +1,7 @@
 //! Adaptive resolution: where, how far and how often the cloud follows
 //! the mechanism.
 
-use super::{positive, Mode, Problems, Scene};
+use super::{positive, Mode, MotionKind, Problems, RigidBody, Scene};
 use serde::{Deserialize, Serialize};
 
 /// Adaptive resolution (`src/adapt/`, docs/design.md §11): after a
@@ -127,6 +127,26 @@ impl Adapt {
             },
             "use an h_min a fraction of the body spacing, e.g. a tenth",
         );
+        // A contact row holds off every particle a body sweeps within its
+        // step (a gap closing within the step is a contact), so a cloud
+        // refined below the body's travel in one step meets it several
+        // particle rows deep: with V·Δt = 20·h_min the adaptive circular
+        // footing on c–φ soil read +4.6 % (docs/design.md §11, the
+        // step's increment).
+        if let Some((body, travel)) = fastest_travel(s) {
+            p.require(
+                travel <= h * (1.0 + 1e-9),
+                "adapt.h_min",
+                || {
+                    format!(
+                        "h_min {h:?} is below rigid body \"{body}\"'s travel in one step, \
+                         |V|·Δt = {travel:?}: its contact would hold off the particles it \
+                         sweeps within the step, several rows of a cloud that fine"
+                    )
+                },
+                "lower time.dt to at most h_min/|V|, or raise adapt.h_min to at least |V|·Δt",
+            );
+        }
         let share = self.share;
         p.require(
             share.is_finite() && share > 0.0 && share <= 1.0,
@@ -165,4 +185,26 @@ impl Adapt {
             "use fewer particles, or raise limits.memory_gib / --memory-gib",
         );
     }
+}
+
+/// The prescribed rigid body of `s` that travels farthest in one step and
+/// that distance, its fastest speed (`velocity`, or the largest row of
+/// `velocity_table`) times `time.dt`; none where no prescribed body moves.
+fn fastest_travel(s: &Scene) -> Option<(&str, f64)> {
+    let speed = |b: &RigidBody| match &b.velocity_table {
+        Some(rows) => rows.iter().map(|r| r[1].hypot(r[2])).fold(0.0, f64::max),
+        None => b.velocity[0].hypot(b.velocity[1]),
+    };
+    s.rigid_bodies
+        .iter()
+        .filter(|b| b.motion == MotionKind::Prescribed)
+        .map(|b| (b.name.as_str(), speed(b) * s.time.dt))
+        .filter(|&(_, travel)| travel > 0.0)
+        .fold(
+            None,
+            |best: Option<(&str, f64)>, (name, travel)| match best {
+                Some((_, t)) if t >= travel => best,
+                _ => Some((name, travel)),
+            },
+        )
 }

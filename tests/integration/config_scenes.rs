@@ -118,6 +118,7 @@ const BAD: &[(&str, &str)] = &[
     ("moment_nan", "rigid_bodies[0].moment"),
     ("adapt_dynamic", "adapt"),
     ("adapt_marking_unknown", "adapt.marking"),
+    ("adapt_h_min_below_travel", "adapt.h_min"),
     ("axisymmetric_soil_across_axis", "bodies[0].shape"),
     ("axisymmetric_radial_velocity", "rigid_bodies[0].velocity"),
     ("axisymmetric_gravity_off_axis", "gravity"),
