@@ -200,11 +200,5 @@ fn fastest_travel(s: &Scene) -> Option<(&str, f64)> {
         .filter(|b| b.motion == MotionKind::Prescribed)
         .map(|b| (b.name.as_str(), speed(b) * s.time.dt))
         .filter(|&(_, travel)| travel > 0.0)
-        .fold(
-            None,
-            |best: Option<(&str, f64)>, (name, travel)| match best {
-                Some((_, t)) if t >= travel => best,
-                _ => Some((name, travel)),
-            },
-        )
+        .max_by(|a, b| a.1.total_cmp(&b.1))
 }
